@@ -31,15 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int exit_ok = 0;
-constexpr int exit_bad_input = 1;
-constexpr int exit_numerical = 3;
-constexpr int exit_output = 4;
-
-fs::path output_dir(const CommonOptions& o) {
-  if (!o.output_dir.empty()) return o.output_dir;
-  return fs::path("results") / fs::path(o.case_path).stem();
-}
+fs::path output_dir(const CommonOptions& o) { return default_output_dir(o); }
 
 // Load and build; prints the error and returns nullopt on bad input.
 struct Loaded {
@@ -224,7 +216,7 @@ int exit_code_of(RunStatus s) {
   switch (s) {
     case RunStatus::Ok: return exit_ok;
     case RunStatus::Failed: return exit_numerical;
-    case RunStatus::Interrupted: return 130;
+    case RunStatus::Interrupted: return exit_interrupted;
   }
   return exit_numerical;
 }
@@ -508,7 +500,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     return exit_output;
   }
   if (!o.quiet) fmt::print("{} runs, {} not ok; wrote {}\n", total, failures, (dir / "sweep.csv").string());
-  if (stop_requested.load()) return 130;
+  if (stop_requested.load()) return exit_interrupted;
   return failures == 0 ? exit_ok : exit_numerical;
 }
 

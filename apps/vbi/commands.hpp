@@ -1,11 +1,19 @@
 #pragma once
 // The vbi subcommands, free of CLI11 (which lives in main.cpp only). Each returns the
-// process exit code: 0 success, 1 bad input, 3 numerical failure, 4 output failure.
+// process exit code: 0 success, 1 bad input, 2 usage, 3 numerical failure, 4 output
+// failure, 130 interrupted.
 
 #include <string>
 #include <vector>
 
 namespace vbi::cli {
+
+constexpr int exit_ok = 0;
+constexpr int exit_bad_input = 1;
+constexpr int exit_usage = 2;
+constexpr int exit_numerical = 3;
+constexpr int exit_output = 4;
+constexpr int exit_interrupted = 130;
 
 struct CommonOptions {
   std::string case_path;
@@ -41,6 +49,14 @@ struct PlotOptions {
   bool quiet = false;
 };
 int plot(const PlotOptions& options);
+/// vbi init: write a commented starting case (cases/templates/*.toml, embedded).
+struct InitOptions {
+  std::string kind;    ///< template name; empty: list them
+  std::string output;  ///< empty: the template's file name in the current directory
+  bool force = false;
+  bool quiet = false;
+};
+int init(const InitOptions& options);
 /// Where run and sweep write: -o, else results/<case stem>.
 std::string default_output_dir(const CommonOptions& options);
 

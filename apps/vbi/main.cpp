@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("vbi ") + vbi::version());
   app.require_subcommand(1);
   app.footer("Examples:\n"
+             "  vbi init   moving-load -o my_case.toml\n"
              "  vbi check  cases/bridge_3span.toml\n"
              "  vbi modes  cases/moving_load_ss.toml --set beam.elements_per_span=16\n"
              "  vbi static cases/moving_load_ss.toml -o results/static_ss\n"
@@ -58,6 +59,14 @@ int main(int argc, char** argv) {
   bool plot_after = false;
   for (auto* sub : {run, sweep}) sub->add_flag("--plot", plot_after, "Then draw the results' figures (as vbi plot does)");
 
+  vbi::cli::InitOptions init_options;
+  auto* init = app.add_subcommand("init", "Write a commented starting case (moving-load, moving-mass, vehicle)");
+  init->add_option("template", init_options.kind, "Template name; none: list the templates");
+  init->add_option("-o,--output", init_options.output, "File to write (default: <template>.toml here)");
+  init->add_flag("--force", init_options.force, "Overwrite an existing file");
+  init->add_flag("-q,--quiet", init_options.quiet, "Print nothing but errors");
+  init->footer("Example: vbi init vehicle -o cases/my_bridge.toml && vbi run cases/my_bridge.toml");
+
   vbi::cli::PlotOptions plot_options;
   auto* plot = app.add_subcommand("plot", "PNG and SVG figures of a run or sweep result directory (matplotlib)");
   plot->add_option("result_dir", plot_options.result_dir, "Directory written by vbi run or vbi sweep")
@@ -76,6 +85,7 @@ int main(int argc, char** argv) {
   if (modes->parsed()) return vbi::cli::modes(options);
   if (statics->parsed()) return vbi::cli::statics(options);
   if (plot->parsed()) return vbi::cli::plot(plot_options);
+  if (init->parsed()) return vbi::cli::init(init_options);
   auto then_plot = [&](int code) {
     if (code != 0 || !plot_after) return code;
     return vbi::cli::plot({vbi::cli::default_output_dir(options), "", options.quiet});

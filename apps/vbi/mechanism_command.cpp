@@ -22,15 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int exit_ok = 0;
-constexpr int exit_bad_input = 1;
-constexpr int exit_numerical = 3;
-constexpr int exit_output = 4;
-
-fs::path output_dir(const CommonOptions& o) {
-  if (!o.output_dir.empty()) return o.output_dir;
-  return fs::path("results") / fs::path(o.case_path).stem();
-}
+fs::path output_dir(const CommonOptions& o) { return default_output_dir(o); }
 
 std::optional<CaseSpec> load_mechanism(const CommonOptions& o) {
   try {

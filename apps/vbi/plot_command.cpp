@@ -25,7 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int exit_bad_input = 1;
 
 // The installed tree first (bin/vbi next to share/vbi/vbi-plot), then the source tree the
 // binary was built from.
