@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "sweep_record.hpp"
 #include "progress.hpp"
 
 #include <algorithm>
@@ -412,7 +413,22 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     }
   }
   const fs::path dir = output_dir(o);
-  if (refuse_existing(dir / "sweep.csv", o.force)) return exit_bad_input;
+  const fs::path runs_dir = dir / "runs";
+  if (!sw.resume) {
+    if (refuse_existing(dir / "sweep.csv", o.force)) return exit_bad_input;
+    if (!o.force && fs::exists(runs_dir) && !fs::is_empty(runs_dir)) {
+      fmt::print(stderr, "error: {} holds the runs of an unfinished sweep; use --resume to finish it, --force to start over\n",
+                 runs_dir.string());
+      return exit_bad_input;
+    }
+  }
+  try {
+    if (!sw.resume) fs::remove_all(runs_dir);
+    make_dir(runs_dir);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return exit_output;
+  }
   install_signal_handlers();
 
   struct Outcome {
@@ -423,6 +439,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   std::vector<Outcome> outcomes(total);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
+  std::atomic<std::size_t> reused{0};
   std::mutex print_mutex;
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) != 0;
   auto grid_point = [&](std::size_t index, std::vector<std::size_t>& digits) {
@@ -439,13 +456,28 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       std::vector<std::string> overrides = o.overrides;
       for (std::size_t k = 0; k < varied.size(); ++k) overrides.push_back(varied[k].key + "=" + varied[k].values[digits[k]]);
       Outcome out;
+      const fs::path record_file = sweep_record_path(dir, i);
       try {
         const CaseSpec spec = load_case(o.case_path, overrides);
-        const BeamModel beam = BeamModel::build(spec.beam);
-        const RunSummary s = prepare_run(spec, beam).run(nullptr, &stop_requested, RunProgress{});
-        out.status = to_string(s.status);
-        out.message = s.message;
-        out.scalars = summary_scalars(s);
+        // --resume: a finished run of this very case (same content hash) is not redone. Numerical
+        // failures are finished too (they would fail again); interrupted runs have no record.
+        const auto previous = sw.resume ? read_sweep_record(record_file) : std::nullopt;
+        if (previous && previous->case_hash == spec.info.content_hash &&
+            (previous->status == "ok" || previous->status == "failed")) {
+          out.status = previous->status;
+          out.message = previous->message;
+          out.scalars = previous->scalars;
+          ++reused;
+        } else {
+          const BeamModel beam = BeamModel::build(spec.beam);
+          const RunSummary s = prepare_run(spec, beam).run(nullptr, &stop_requested, RunProgress{});
+          out.status = to_string(s.status);
+          out.message = s.message;
+          out.scalars = summary_scalars(s);
+          if (s.status != RunStatus::Interrupted) {
+            write_sweep_record(record_file, {spec.info.content_hash, out.status, out.message, out.scalars});
+          }
+        }
       } catch (const std::exception& e) {
         out.status = "error";
         out.message = e.what();
@@ -493,13 +525,16 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     if (outcomes[i].status != "ok") ++failures;
   }
   try {
-    make_dir(dir);
     write_file_atomically(dir / "sweep.csv", csv);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_output;
   }
-  if (!o.quiet) fmt::print("{} runs, {} not ok; wrote {}\n", total, failures, (dir / "sweep.csv").string());
+  if (!o.quiet) {
+    fmt::print("{} runs, {} not ok{}; wrote {}\n", total, failures,
+               sw.resume ? fmt::format(", {} reused from {}", reused.load(), runs_dir.string()) : "",
+               (dir / "sweep.csv").string());
+  }
   if (stop_requested.load()) return exit_interrupted;
   return failures == 0 ? exit_ok : exit_numerical;
 }

@@ -27,6 +27,7 @@ struct CommonOptions {
 struct SweepOptions {
   std::vector<std::string> vary;  ///< KEY=START:STOP:COUNT or KEY=v1,v2,...
   int jobs = 1;
+  bool resume = false;  ///< reuse the finished runs recorded in DIR/runs
 };
 
 int check(const CommonOptions& options);

@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
   sweep->add_option("-j,--jobs", sweep_options.jobs, "Parallel runs")->check(CLI::Range(1, 1024));
+  sweep->add_flag("--resume", sweep_options.resume,
+                  "Finish an interrupted or failed sweep in the same directory: runs recorded in DIR/runs are not redone");
   sweep->footer("Example: vbi sweep cases/moving_load_ss.toml --vary load.speed=5:100:20 -j 2 -o results/speeds");
   bool plot_after = false;
   for (auto* sub : {run, sweep}) sub->add_flag("--plot", plot_after, "Then draw the results' figures (as vbi plot does)");

@@ -1,0 +1,75 @@
+#include "sweep_record.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "vbi/output/atomic_file.hpp"
+
+namespace vbi::cli {
+
+namespace {
+constexpr const char* kHeader = "vbi-sweep-run 1";
+constexpr const char* kEnd = "end";
+}  // namespace
+
+std::filesystem::path sweep_record_path(const std::filesystem::path& sweep_dir, std::size_t index) {
+  return sweep_dir / "runs" / fmt::format("{:06d}.run", index);
+}
+
+void write_sweep_record(const std::filesystem::path& file, const SweepRecord& r) {
+  std::string message = r.message;
+  for (char& c : message) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::string text = fmt::format("{}\nhash {}\nstatus {}\nmessage {}\n", kHeader, r.case_hash, r.status, message);
+  for (const auto& s : r.scalars) text += fmt::format("scalar {} {:.17g}\n", s.name, s.value);
+  text += kEnd;
+  text += '\n';
+  write_file_atomically(file, text);
+}
+
+std::optional<SweepRecord> read_sweep_record(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  std::string line;
+  if (!std::getline(in, line) || line != kHeader) return std::nullopt;
+  SweepRecord r;
+  bool complete = false;
+  while (std::getline(in, line)) {
+    const auto space = line.find(' ');
+    const std::string key = line.substr(0, space);
+    const std::string rest = space == std::string::npos ? "" : line.substr(space + 1);
+    if (key == "hash") {
+      r.case_hash = rest;
+    } else if (key == "status") {
+      r.status = rest;
+    } else if (key == "message") {
+      r.message = rest;
+    } else if (key == "scalar") {
+      std::istringstream values(rest);
+      SummaryScalar s;
+      if (!(values >> s.name)) return std::nullopt;
+      std::string number;
+      if (!(values >> number)) return std::nullopt;
+      try {
+        std::size_t used = 0;
+        s.value = std::stod(number, &used);  // "nan" and "inf" too
+        if (used != number.size()) return std::nullopt;
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+      r.scalars.push_back(s);
+    } else if (key == kEnd) {
+      complete = true;
+      break;
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (!complete || r.case_hash.empty() || r.status.empty()) return std::nullopt;
+  return r;
+}
+
+}  // namespace vbi::cli

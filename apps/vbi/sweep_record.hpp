@@ -1,0 +1,29 @@
+#pragma once
+// One finished run of a sweep, kept as DIR/runs/<index>.run the moment it completes, so that an
+// interrupted or failed sweep can be resumed (vbi sweep --resume) without redoing it. The record
+// carries the case's content hash (file bytes and every override, the grid point's included):
+// a record made from another version of the case is not reused.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vbi/output/summary_json.hpp"
+
+namespace vbi::cli {
+
+struct SweepRecord {
+  std::string case_hash;
+  std::string status;  ///< "ok", "failed", ...
+  std::string message;
+  std::vector<SummaryScalar> scalars;
+};
+
+[[nodiscard]] std::filesystem::path sweep_record_path(const std::filesystem::path& sweep_dir, std::size_t index);
+/// Written atomically; values at 17 significant digits (they read back bit for bit).
+void write_sweep_record(const std::filesystem::path& file, const SweepRecord& record);
+/// nullopt when the file is missing or is not a complete record.
+[[nodiscard]] std::optional<SweepRecord> read_sweep_record(const std::filesystem::path& file);
+
+}  // namespace vbi::cli
