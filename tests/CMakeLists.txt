@@ -34,10 +34,12 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
   endif()
 endforeach()
 
-# An outside project finds the installed package and links vbi::vbi.
+# An outside project finds the installed package and links vbi::vbi; so do the documented
+# examples (examples/: models built in code, run, results read), which must return 0.
 add_test(NAME InstalledPackageIsUsableFromAnOutsideProject
   COMMAND ${CMAKE_COMMAND} -DVBI_BUILD_DIR=${PROJECT_BINARY_DIR}
           -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DEXAMPLES_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
           "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)

@@ -95,8 +95,8 @@ PreparedRun prepare(const Case& c) {
   const vbi::BeamModel beam = build_beam(c);
   if (c.spec.vehicles) {
     auto sim = std::make_shared<const vbi::VehicleSimulationSpec>(vbi::make_vehicle_simulation(c.spec, beam));
-    return {[sim](vbi::HistorySink* h, const std::atomic<bool>* stop, const vbi::RunProgress&) {
-              return vbi::run_vehicle_simulation(*sim, h, stop);  // no progress reports yet
+    return {[sim](vbi::HistorySink* h, const std::atomic<bool>* stop, const vbi::RunProgress& p) {
+              return vbi::run_vehicle_simulation(*sim, h, stop, p);
             },
             vbi::SummaryContext{sim->t_end_s, sim->reduction.enabled, sim->integrator, sim->rigid_bridge ? "rigid" : ""}};
   }

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <unistd.h>
@@ -23,6 +24,7 @@
 #include "vbi/output/atomic_file.hpp"
 #include "vbi/output/csv_history.hpp"
 #include "vbi/output/summary_json.hpp"
+#include "vbi/output/vtk_series.hpp"
 #include "vbi/simulate/run.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
 #include "vbi/units/quantity.hpp"
@@ -232,8 +234,8 @@ struct PreparedRun {
 PreparedRun prepare_run(const CaseSpec& spec, const BeamModel& beam) {
   if (spec.vehicles) {
     auto sim = std::make_shared<const VehicleSimulationSpec>(make_vehicle_simulation(spec, beam));
-    return {[sim](HistorySink* h, const std::atomic<bool>* stop, const RunProgress&) {
-              return run_vehicle_simulation(*sim, h, stop);  // no progress reports yet
+    return {[sim](HistorySink* h, const std::atomic<bool>* stop, const RunProgress& p) {
+              return run_vehicle_simulation(*sim, h, stop, p);
             },
             SummaryContext{sim->t_end_s, sim->reduction.enabled, sim->integrator, sim->rigid_bridge ? "rigid" : ""}};
   }
@@ -347,10 +349,14 @@ int run(const CommonOptions& o) {
   try {
     make_dir(dir);
     CsvHistoryWriter history(dir / "history.csv");
+    std::optional<VtkSeriesWriter> animation;
+    if (o.vtk) animation.emplace(dir, &history);
+    HistorySink* sink = animation ? static_cast<HistorySink*>(&*animation) : &history;
     TerminalProgress progress(o.quiet);  // on stderr, only when it is a terminal
-    const RunSummary summary = prepared.run(&history, &stop_requested, progress.options());
+    const RunSummary summary = prepared.run(sink, &stop_requested, progress.options());
     progress.finish();
     history.finish();
+    if (animation) animation->finish();
     write_file_atomically(dir / "summary.json", summary_json(summary, prepared.context, loaded->spec.info));
     if (!o.quiet) {
       fmt::print("{}: {} ({} output rows, t = {:.6g} s of {:.6g} s)\n", o.case_path, to_string(summary.status),
@@ -364,6 +370,10 @@ int run(const CommonOptions& o) {
                    st.last_order, st.last_step);
       }
       fmt::print("wrote {} and {}\n", (dir / "history.csv").string(), (dir / "summary.json").string());
+      if (animation) {
+        fmt::print("wrote {} ({} frames in {})\n", (dir / "animation.pvd").string(), animation->frames(),
+                   (dir / "vtk").string());
+      }
     }
     if (summary.status != RunStatus::Ok) fmt::print(stderr, "error: {}\n", summary.message);
     return exit_code_of(summary.status);

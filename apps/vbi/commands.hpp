@@ -21,6 +21,7 @@ struct CommonOptions {
   std::string output_dir;              ///< empty: results/<case stem>
   bool quiet = false;
   bool verbose = false;  ///< vbi run: integrator details too
+  bool vtk = false;      ///< vbi run: also DIR/animation.pvd and DIR/vtk/*.vtu (ParaView)
   bool force = false;  ///< overwrite existing results
 };
 

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Transient run: history.csv and summary.json");
   add_common(*run, options, true);
   run->add_flag("-v,--verbose", options.verbose, "Print the integrator's statistics in full");
+  run->add_flag("--vtk", options.vtk,
+                "Also write a ParaView animation: DIR/animation.pvd indexing DIR/vtk/*.vtu (deformed beam, vehicle bodies)");
   run->footer("Example: vbi run cases/moving_load_ss.toml --set load.speed=\"100 km/h\" -o results/fast");
   vbi::cli::SweepOptions sweep_options;
   auto* sweep = app.add_subcommand("sweep", "Run a case over a grid of values; writes sweep.csv");

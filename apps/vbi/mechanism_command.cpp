@@ -144,6 +144,10 @@ int check_mechanism(const CommonOptions& o) {
 }
 
 int run_mechanism(const CommonOptions& o) {
+  if (o.vtk) {
+    fmt::print(stderr, "error: --vtk: animation output is for beam cases (moving loads, masses, vehicles), not [mechanism] cases\n");
+    return exit_usage;
+  }
   const auto spec = load_mechanism(o);
   if (!spec) return exit_bad_input;
   const MultibodyCase& c = spec->mechanism.value();

@@ -175,6 +175,16 @@ void BeamDynamics::compute_scales(double load_scale_N) {
   scales_.tail(n_) = scales_.head(n_) * omega1;
 }
 
+void BeamDynamics::deformed_shape(const ConstVectorRef& d, Snapshot& out) const {
+  Shape s;
+  for (const double x : beam_.node_x()) {
+    shape_at(x, s);
+    out.beam_x_m.push_back(x);
+    out.beam_u_m.push_back(s.u_of(d));
+    out.beam_w_m.push_back(s.w_of(d));
+  }
+}
+
 void BeamDynamics::shape_at(double x, Shape& s, bool generalized) const {
   const BeamLocation loc = beam_.locate(std::clamp(x, 0.0, length_));
   const auto dofs = beam_.element_active_dofs(loc.element);

@@ -142,6 +142,27 @@ void MovingLoadSystem::rhs(double t, const ConstVectorRef& y, VectorRef ydot) {
   }
 }
 
+bool MovingLoadSystem::snapshot(double t, const Vector& y, Snapshot& out) const {
+  beam_.deformed_shape(y.head(n_), out);
+  const double xr = spec_.load.path.position_m(t);
+  // Each contact point at the beam's surface (the rigid ground off the beam); a Hertz mass at
+  // its own height.
+  auto surface = [&](double x) {
+    if (!on_beam(x)) return 0.0;
+    beam_.shape_at(x, *scratch_);
+    return scratch_->dot(scratch_->w, scratch_->mw, y.head(n_));
+  };
+  if (spec_.load.kind == MovingSystemKind::Forces) {
+    for (std::size_t i = 0; i < spec_.load.forces.size(); ++i) {
+      const double x = xr + spec_.load.forces[i].offset_m;
+      out.bodies.push_back({fmt::format("force {}", i), x, surface(x), 0.0, 0.0});
+    }
+  } else {
+    out.bodies.push_back({"mass", xr, hertz() ? y(2 * n_) : surface(xr), 0.0, 0.0});
+  }
+  return true;
+}
+
 void MovingLoadSystem::events(double t, const ConstVectorRef& y, VectorRef g) {
   if (spec_.load.kind == MovingSystemKind::MassContinuous) {
     Vector ydot(size());

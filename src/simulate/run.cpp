@@ -169,6 +169,11 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
     }
     if (validity) row.push_back(summary.valid_until_s ? 0.0 : 1.0);
     history->row(row);
+    if (history->wants_snapshots()) {
+      Snapshot shot;
+      shot.t_s = t;
+      if (system.snapshot(t, state, shot)) history->snapshot(shot);
+    }
   };
   auto track = [&](double t, const Vector& state, const Vector& rate) {
     if (summary.valid_until_s) return;

@@ -5,6 +5,8 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
+#include <variant>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -409,6 +411,38 @@ std::pair<double, double> VehicleBridgeSystem::crossing_window(double t_end_s) c
   return {start, end};
 }
 
+bool VehicleBridgeSystem::snapshot(double t, const Vector& y, Snapshot& out) const {
+  if (beam_) {
+    beam_->deformed_shape(y.head(n_), out);
+  } else {  // a rigid bridge stays where it is
+    for (const double x : spec_.beam.node_x()) {
+      out.beam_x_m.push_back(x);
+      out.beam_u_m.push_back(0.0);
+      out.beam_w_m.push_back(0.0);
+    }
+  }
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const mbd::Model& model = vehicle_model(k);
+    const Eigen::VectorXd q = vehicle_sample(k, t, y, false).q;
+    const VehicleSpec& vs = spec_.vehicles[k];
+    for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+      const auto i = static_cast<Eigen::Index>(3 * b);
+      double radius = 0.0;
+      for (const WheelSpec& w : vs.wheels) radius = w.body == static_cast<mbd::BodyIndex>(b) ? w.radius_m : radius;
+      out.bodies.push_back({vs.name + "." + model.bodies[b].name, q(i), q(i + 1), q(i + 2), radius});
+    }
+    auto segment = [&](mbd::BodyIndex bi, const mbd::Vec2& si, mbd::BodyIndex bj, const mbd::Vec2& sj) {
+      const mbd::Vec2 a = mbd::point_position(q, bi, si), b = mbd::point_position(q, bj, sj);
+      out.segments.push_back({a.x(), a.y(), b.x(), b.y()});
+    };
+    for (const auto& f : model.forces.springs) segment(f.body_i, f.point_i_m, f.body_j, f.point_j_m);
+    for (const auto& c : model.constraints) {
+      if (const auto* d = std::get_if<mbd::DistanceConstraint>(&c)) segment(d->body_i, d->point_i_m, d->body_j, d->point_j_m);
+    }
+  }
+  return true;
+}
+
 double VehicleBridgeSystem::position_m(double t, const Vector& y) const {
   ensure(t, y);
   return vehicles_.front()->contact.front().x_m;
@@ -544,7 +578,7 @@ double VehicleBridgeSystem::mechanical_energy(double t, const Vector& y) const {
 }
 
 RunSummary run_vehicle_simulation(const VehicleSimulationSpec& spec, HistorySink* history,
-                                  const std::atomic<bool>* stop) {
+                                  const std::atomic<bool>* stop, const RunProgress& progress) {
   if (!(spec.t_end_s > 0.0)) throw std::invalid_argument("run: t_end must be > 0");
   if (!(spec.output_interval_s > 0.0)) throw std::invalid_argument("run: the output interval must be > 0");
   const auto wall_start = std::chrono::steady_clock::now();
@@ -569,7 +603,7 @@ RunSummary run_vehicle_simulation(const VehicleSimulationSpec& spec, HistorySink
     }
     control.static_extremes.push_back(s);
   }
-  RunSummary summary = run_coupled(*system, control, history, stop);
+  RunSummary summary = run_coupled(*system, control, history, stop, progress);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

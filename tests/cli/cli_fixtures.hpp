@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -41,11 +41,15 @@ inline std::string read(const fs::path& p) {
 
 /// The first number after "key": at or after `from` in a JSON text (NaN if there is none).
 inline double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
-  const std::regex re("\"" + key + "\": ([-+0-9.eE]+)");
-  std::smatch m;
-  const std::string tail = json.substr(std::min(from, json.size()));
-  if (!std::regex_search(tail, m, re)) return std::nan("");
-  return std::stod(m[1]);
+  const std::string quoted = "\"" + key + "\": ";
+  for (auto at = json.find(quoted, std::min(from, json.size())); at != std::string::npos;
+       at = json.find(quoted, at + 1)) {
+    const char* start = json.c_str() + at + quoted.size();
+    char* end = nullptr;
+    const double v = std::strtod(start, &end);
+    if (end != start) return v;
+  }
+  return std::nan("");
 }
 
 inline std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "/cases/" + name; }

@@ -4,6 +4,8 @@
 // elements, spans, onto and off the bridge; several vehicles).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 
@@ -165,6 +167,28 @@ TEST(VehicleStatics, ParkedVehicleCarriesItsWeightAndTheBeamShowsTheStaticDeflec
 
 // Two vehicles parked on different spans: the statics superpose (a linear beam under the sum
 // of their wheel loads), each vehicle carries its own weight.
+// A caller that shows progress (the CLI on a terminal, Python) gets the simulated time reached,
+// never decreasing, up to t_end (interval 0: after every accepted step).
+TEST(VehicleRunProgress, ReportsTheSimulatedTimeUpToTheEnd) {
+  testing::HalfCar car;
+  car.speed = 0.0;
+  car.start = 11.7;
+  VehicleSimulationSpec spec = testing::vehicle_run(testing::three_span_bridge(), {car.vehicle()}, 0.05);
+  spec.probes = {testing::beam_probe("mid2", 12.0)};
+  std::vector<double> reached;
+  RunProgress progress;
+  progress.interval_s = 0.0;
+  progress.callback = [&](double t, double t_end) {
+    EXPECT_EQ(t_end, 0.05);
+    reached.push_back(t);
+  };
+  const RunSummary r = run_vehicle_simulation(spec, nullptr, nullptr, progress);
+  ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+  ASSERT_GT(reached.size(), 10U);
+  EXPECT_TRUE(std::is_sorted(reached.begin(), reached.end()));
+  EXPECT_EQ(reached.back(), 0.05);
+}
+
 TEST(VehicleStatics, TwoParkedVehiclesEachCarryTheirWeight) {
   testing::HalfCar a, b;
   a.speed = b.speed = 0.0;

@@ -24,6 +24,7 @@
 #include "vbi/beam/spd_solver.hpp"
 #include "vbi/integrate/ode_system.hpp"
 #include "vbi/simulate/simulation_spec.hpp"
+#include "vbi/simulate/snapshot.hpp"
 
 namespace vbi {
 
@@ -81,6 +82,9 @@ class BeamDynamics {
   /// Shape functions at x (clamped to the beam); `generalized` = false gives the FE rows even
   /// for a modal beam.
   void shape_at(double x, Shape& s, bool generalized = true) const;
+  /// Nodal x, u and w of the beam for generalized displacements d (snapshot.hpp; a modal beam:
+  /// the modal part only).
+  void deformed_shape(const ConstVectorRef& d, Snapshot& out) const;
   /// f = −K d − C v in generalized coordinates (f is resized).
   void internal_force(const ConstVectorRef& d, const ConstVectorRef& v, Eigen::VectorXd& f) const;
   /// f ← M⁻¹ f (nodal); nothing for a modal beam (M = I).

@@ -15,6 +15,7 @@
 
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/simulate/simulation_spec.hpp"
+#include "vbi/simulate/snapshot.hpp"
 
 namespace vbi {
 
@@ -65,6 +66,9 @@ class CoupledSystem : public OdeSystem {
   /// The first and last time anything was on the beam (known in advance or recorded).
   [[nodiscard]] virtual std::pair<double, double> crossing_window(double t_end_s) const = 0;
   [[nodiscard]] virtual int beam_coordinates() const = 0;
+  /// The deformed beam and the moving bodies at (t, y), for animation output; false when the
+  /// system has none to give.
+  [[nodiscard]] virtual bool snapshot(double /*t*/, const Vector& /*y*/, Snapshot& /*out*/) const { return false; }
   [[nodiscard]] virtual std::vector<double> modal_frequencies_Hz() const = 0;
 };
 

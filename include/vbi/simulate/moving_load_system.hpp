@@ -59,6 +59,7 @@ class MovingLoadSystem final : public CoupledSystem {
   [[nodiscard]] std::pair<double, double> crossing_window(double t_end_s) const override;
   [[nodiscard]] int beam_coordinates() const override { return n_; }
   [[nodiscard]] std::vector<double> modal_frequencies_Hz() const override { return beam_.modal_frequencies_Hz(); }
+  [[nodiscard]] bool snapshot(double t, const Vector& y, Snapshot& out) const override;
 
   [[nodiscard]] const SimulationSpec& spec() const { return spec_; }
   [[nodiscard]] bool modal() const { return spec_.reduction.enabled; }

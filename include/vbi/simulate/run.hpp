@@ -22,6 +22,9 @@ class HistorySink {
   virtual ~HistorySink() = default;
   virtual void begin(const std::vector<std::string>& columns) = 0;
   virtual void row(const std::vector<double>& values) = 0;
+  /// True when the sink also takes a Snapshot with each row (animation output).
+  [[nodiscard]] virtual bool wants_snapshots() const { return false; }
+  virtual void snapshot(const Snapshot& /*s*/) {}
 };
 
 struct Extreme {

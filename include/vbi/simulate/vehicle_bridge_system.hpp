@@ -89,6 +89,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] std::pair<double, double> crossing_window(double t_end_s) const override;
   [[nodiscard]] int beam_coordinates() const override { return n_; }
   [[nodiscard]] std::vector<double> modal_frequencies_Hz() const override;
+  [[nodiscard]] bool snapshot(double t, const Vector& y, Snapshot& out) const override;
 
   [[nodiscard]] const VehicleSimulationSpec& spec() const { return spec_; }
   [[nodiscard]] std::size_t vehicle_count() const { return vehicles_.size(); }
@@ -158,6 +159,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
 /// the static extreme of the vehicles' static axle loads (moving-load influence line) as the
 /// reference of their DAF and impact factors.
 [[nodiscard]] RunSummary run_vehicle_simulation(const VehicleSimulationSpec& spec, HistorySink* history,
-                                                const std::atomic<bool>* stop = nullptr);
+                                                const std::atomic<bool>* stop = nullptr,
+                                                const RunProgress& progress = {});
 
 }  // namespace vbi
