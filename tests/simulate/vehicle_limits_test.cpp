@@ -170,8 +170,7 @@ TEST(VehicleStatics, ParkedVehicleCarriesItsWeightAndTheBeamShowsTheStaticDeflec
 // A caller that shows progress (the CLI on a terminal, Python) gets the simulated time reached,
 // never decreasing, up to t_end (interval 0: after every accepted step).
 TEST(VehicleRunProgress, ReportsTheSimulatedTimeUpToTheEnd) {
-  testing::HalfCar car;
-  car.speed = 0.0;
+  testing::HalfCar car;  // at 50 km/h, on the second span
   car.start = 11.7;
   VehicleSimulationSpec spec = testing::vehicle_run(testing::three_span_bridge(), {car.vehicle()}, 0.05);
   spec.probes = {testing::beam_probe("mid2", 12.0)};
