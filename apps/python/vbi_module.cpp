@@ -350,7 +350,8 @@ PYBIND11_MODULE(vbi, m) {
 
   static py::exception<vbi::CaseError> case_error(m, "CaseError", PyExc_ValueError);
   case_error.attr("__doc__") = "A bad case file or override; the message names the file, line, column, key and value.";
-  py::register_exception_translator([](std::exception_ptr p) {
+  // pybind11 takes a plain function pointer void(*)(std::exception_ptr): the parameter is by value.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (p) std::rethrow_exception(p);
     } catch (const vbi::CaseError& e) {
@@ -374,6 +375,7 @@ PYBIND11_MODULE(vbi, m) {
       .def_property_readonly("hash", [](const Case& c) { return c.spec.info.content_hash; })
       .def_property_readonly("probes", [](const Case& c) {
         std::vector<std::string> names;
+        names.reserve(c.spec.probes.size());
         for (const auto& p : c.spec.probes) names.push_back(p.name);
         return names;
       })

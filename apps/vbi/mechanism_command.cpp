@@ -122,8 +122,8 @@ bool is_mechanism_case(const CommonOptions& o) {
 
 int check_mechanism(const CommonOptions& o) {
   const auto spec = load_mechanism(o);
-  if (!spec) return exit_bad_input;
-  const MultibodyCase& c = spec->mechanism.value();
+  if (!spec || !spec->mechanism) return exit_bad_input;
+  const MultibodyCase& c = *spec->mechanism;
   const auto start = start_of(o, c);
   if (!start) return exit_bad_input;
   if (!o.quiet) {
@@ -149,11 +149,11 @@ int run_mechanism(const CommonOptions& o) {
     return exit_usage;
   }
   const auto spec = load_mechanism(o);
-  if (!spec) return exit_bad_input;
-  const MultibodyCase& c = spec->mechanism.value();
+  if (!spec || !spec->mechanism || !spec->output.t_end_s) return exit_bad_input;  // the reader requires both
+  const MultibodyCase& c = *spec->mechanism;
   const auto start = start_of(o, c);
   if (!start) return exit_bad_input;
-  const double t_end = spec->output.t_end_s.value();  // required by the case reader
+  const double t_end = *spec->output.t_end_s;
   const double interval = spec->output.interval_s.value_or(t_end / spec->output.samples);
   const fs::path dir = output_dir(o);
   if (fs::exists(dir / "summary.json") && !o.force) {

@@ -66,6 +66,7 @@ int plot(const PlotOptions& o) {
   if (!o.output_dir.empty()) args.insert(args.end(), {"-o", o.output_dir});
   if (o.quiet) args.emplace_back("-q");
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;

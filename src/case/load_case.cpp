@@ -60,7 +60,7 @@ std::vector<PathSegment> split_key_path(const std::string& key, const SourceLoca
         throw CaseError(where, key, ": malformed index (expected e.g. beam.spans[1].EI)");
       }
       seg.index = std::stoi(digits);
-      part = part.substr(0, bracket);
+      part.resize(bracket);
     }
     if (part.empty()) throw CaseError(where, key, ": empty key segment");
     seg.key = part;

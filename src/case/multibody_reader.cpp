@@ -107,7 +107,8 @@ std::map<std::string, Vec2> read_points(TableReader& owner, const char* frame) {
   const toml::node* n = owner.node("points");
   if (n == nullptr) return points;
   auto table = owner.table("points");  // "expected a table" unless it is one
-  TableReader& reader = table.value();
+  if (!table) return points;
+  TableReader& reader = *table;
   for (const auto& [key, value] : *n->as_table()) {
     const std::string name(key.str());
     points[name] = pair(reader, name, dim::length, frame);
@@ -141,6 +142,8 @@ BodyIndex MultibodyNames::body(TableReader& t, std::string_view key, bool ground
     t.fail_here(fmt::format(": missing required key '{}' ({})", key,
                             ground_allowed ? "a body name or \"ground\"" : "a body name"));
   }
+  // fail_here is [[noreturn]]: n is not null here (cppcheck does not follow that).
+  // cppcheck-suppress nullPointerRedundantCheck
   const auto* s = n->as_string();
   if (s == nullptr) t.fail_node(*n, t.key_path(key), "expected a body name (a string)");
   const std::string& name = s->get();
@@ -194,6 +197,8 @@ std::size_t MultibodyNames::joint(TableReader& t, std::string_view key) const {
   if (s == nullptr) t.fail_node(*n, t.key_path(key), "expected a joint name (a string)");
   const std::string& name = s->get();
   const auto it = std::find(joints_.begin(), joints_.end(), name);
+  // The function ends in the [[noreturn]] fail_node below (cppcheck does not follow that).
+  // cppcheck-suppress missingReturn
   if (it != joints_.end()) return static_cast<std::size_t>(it - joints_.begin());
   const std::string suggestion = closest_match(name, joints_);
   t.fail_node(*n, t.key_path(key),

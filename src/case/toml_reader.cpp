@@ -93,7 +93,10 @@ std::string value_text(const toml::node& node) {
     node.visit([&out](const auto& v) { out << v; });
     text = out.str();
   }
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  if (text.size() > 60) {
+    text.resize(57);
+    text += "...";
+  }
   return text;
 }
 
