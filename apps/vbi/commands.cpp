@@ -368,6 +368,11 @@ int run(const CommonOptions& o) {
                    "failures, {} linear setups, last order {}, last step {:.6g} s\n",
                    st.nonlinear_iterations, st.nonlinear_failures, st.error_test_failures, st.linear_setups,
                    st.last_order, st.last_step);
+        if (!summary.error_drivers.empty()) {
+          fmt::print("  states that set the step size (share of the summed squared local error):");
+          for (const auto& d : summary.error_drivers) fmt::print(" {} {:.0f} %;", d.state, 100.0 * d.share);
+          fmt::print("\n");
+        }
       }
       fmt::print("wrote {} and {}\n", (dir / "history.csv").string(), (dir / "summary.json").string());
       if (animation) {

@@ -386,6 +386,17 @@ void Integrator::dense_output(double t, int k, Vector& out) const {
   out = s.dky_buffer;
 }
 
+void Integrator::weighted_local_errors(Vector& out) const {
+  const Eigen::Index n = impl_->system.size();
+  out.resize(n);
+  Vector weights(n);
+  const VectorPtr e(N_VMake_Serial(n, out.data(), impl_->ctx.get()));
+  const VectorPtr w(N_VMake_Serial(n, weights.data(), impl_->ctx.get()));
+  impl_->check(CVodeGetEstLocalErrors(impl_->mem.get(), e.get()), "CVodeGetEstLocalErrors");
+  impl_->check(CVodeGetErrWeights(impl_->mem.get(), w.get()), "CVodeGetErrWeights");
+  out = out.cwiseAbs().cwiseProduct(weights);
+}
+
 int Integrator::last_order() const {
   int q = 0;
   CVodeGetLastOrder(impl_->mem.get(), &q);

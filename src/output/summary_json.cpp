@@ -75,10 +75,16 @@ std::string summary_json(const RunSummary& s, const SummaryContext& spec, const 
   j += fmt::format(
       "  \"integrator\": {{\"method\": {}, \"rtol\": {}, \"atol\": {}, \"steps\": {}, \"rhs_evaluations\": {}, "
       "\"nonlinear_iterations\": {}, \"nonlinear_failures\": {}, \"error_test_failures\": {}, "
-      "\"restarts\": {}, \"repartitions\": {}, \"max_order\": {}, \"last_order\": {}, \"last_step_s\": {}}},\n",
+      "\"restarts\": {}, \"repartitions\": {}, \"max_order\": {}, \"last_order\": {}, \"last_step_s\": {}, "
+      "\"error_drivers\": [",
       quoted(to_string(spec.integrator.method)), number(spec.integrator.rtol), number(spec.integrator.atol), st.steps,
       st.rhs_evaluations, st.nonlinear_iterations, st.nonlinear_failures, st.error_test_failures, st.restarts,
       s.repartitions, st.max_order_used, st.last_order, number(st.last_step));
+  for (std::size_t k = 0; k < s.error_drivers.size(); ++k) {
+    j += fmt::format("{}{{\"state\": {}, \"share\": {}}}", k == 0 ? "" : ", ", quoted(s.error_drivers[k].state),
+                     number(s.error_drivers[k].share));
+  }
+  j += "]},\n";
   j += fmt::format("  \"wall_time_s\": {}\n}}\n", number(s.wall_time_s));
   return j;
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/static_response.hpp"
 
@@ -173,6 +175,26 @@ void BeamDynamics::compute_scales(double load_scale_N) {
     }
   }
   scales_.tail(n_) = scales_.head(n_) * omega1;
+}
+
+std::string BeamDynamics::coordinate_name(Eigen::Index k) const {
+  const bool rate = k >= n_;
+  const Eigen::Index i = rate ? k - n_ : k;
+  std::string name;
+  if (modal()) {
+    name = fmt::format("beam mode {}", i + 1);
+  } else {
+    static constexpr const char* dof_names[] = {"u", "w", "theta"};
+    name = fmt::format("beam dof {}", i);
+    for (int node = 0; node < beam_.node_count(); ++node) {
+      for (int d = 0; d < 3; ++d) {
+        if (beam_.active_index(node, static_cast<BeamDof>(d)) == i) {
+          name = fmt::format("beam {} at x = {:.6g} m", dof_names[d], beam_.node_x()[static_cast<std::size_t>(node)]);
+        }
+      }
+    }
+  }
+  return rate ? name + " rate" : name;
 }
 
 void BeamDynamics::deformed_shape(const ConstVectorRef& d, Snapshot& out) const {

@@ -142,6 +142,11 @@ void MovingLoadSystem::rhs(double t, const ConstVectorRef& y, VectorRef ydot) {
   }
 }
 
+std::string MovingLoadSystem::state_name(Eigen::Index i) const {
+  if (i < 2 * n_) return beam_.coordinate_name(i);
+  return i == 2 * n_ ? "mass y" : "mass y rate";
+}
+
 bool MovingLoadSystem::snapshot(double t, const Vector& y, Snapshot& out) const {
   beam_.deformed_shape(y.head(n_), out);
   const double xr = spec_.load.path.position_m(t);

@@ -208,6 +208,8 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
   // CVODE's own per-call limit never triggers in one-step mode) and event chattering
   // (contact opening and closing ever faster, each restart at order 1).
   long steps_taken = 0;
+  // Σ over accepted steps of each state's (weighted local error)²: which states set h.
+  Vector error_energy = Vector::Zero(system.size()), step_errors;
   constexpr int chatter_events = 200;
   std::vector<double> recent_events;
   try {
@@ -239,6 +241,8 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
                                              "by t = {:.9g} s, step h = {:.3g} s",
                                              control.integrator.max_steps, t_now, integrator.stats().last_step));
       }
+      integrator.weighted_local_errors(step_errors);
+      if (step_errors.allFinite()) error_energy += step_errors.cwiseAbs2();
       // History samples inside this step, from the integrator's interpolant.
       while (output_index >= 0 && output_time(output_index) <= t_now * (1 + 1e-15) &&
              output_time(output_index) > t_prev) {
@@ -340,6 +344,16 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
   }
   summary.t_reached_s = t_prev;
   summary.stats = integrator.stats();
+  if (const double total = error_energy.sum(); total > 0.0) {
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(error_energy.size()));
+    for (Eigen::Index i = 0; i < error_energy.size(); ++i) order[static_cast<std::size_t>(i)] = i;
+    const std::size_t top = std::min<std::size_t>(5, order.size());
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(top), order.end(),
+                      [&](Eigen::Index a, Eigen::Index b) { return error_energy(a) > error_energy(b); });
+    for (std::size_t k = 0; k < top; ++k) {
+      summary.error_drivers.push_back({system.state_name(order[k]), error_energy(order[k]) / total});
+    }
+  }
   std::tie(summary.crossing_start_s, summary.crossing_end_s) = system.crossing_window(t_end);
   for (std::size_t i = 0; i < np; ++i) {
     ProbeSummary p;

@@ -411,6 +411,19 @@ std::pair<double, double> VehicleBridgeSystem::crossing_window(double t_end_s) c
   return {start, end};
 }
 
+std::string VehicleBridgeSystem::state_name(Eigen::Index i) const {
+  if (i < 2 * n_ && beam_) return beam_->coordinate_name(i);
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const Vehicle& v = *vehicles_[k];
+    if (i >= v.offset && i < v.offset + 2 * v.ni) {
+      const Eigen::Index j = i - v.offset;
+      const Eigen::Index q = v.dynamics->partition().independent[static_cast<std::size_t>(j % v.ni)];
+      return spec_.vehicles[k].name + "." + mbd::coordinate_name(vehicle_model(k), q) + (j >= v.ni ? " rate" : "");
+    }
+  }
+  return CoupledSystem::state_name(i);
+}
+
 bool VehicleBridgeSystem::snapshot(double t, const Vector& y, Snapshot& out) const {
   if (beam_) {
     beam_->deformed_shape(y.head(n_), out);

@@ -87,6 +87,10 @@ class Integrator {
   void dense_output(double t, int k, Vector& out) const;
   /// Order of the last step taken (1 after a restart).
   [[nodiscard]] int last_order() const;
+  /// |e_i| w_i of the last step: each component's estimated local error over its tolerance
+  /// (w_i = 1 / (rtol |y_i| + atol_i)), the terms of the error test's RMS norm. Says which
+  /// states limit the step size.
+  void weighted_local_errors(Vector& out) const;
   /// After AdvanceResult::Event: +1/-1 for each event function that crossed zero, else 0.
   [[nodiscard]] std::vector<int> events_found() const;
   [[nodiscard]] IntegratorStats stats() const;

@@ -85,6 +85,8 @@ class BeamDynamics {
   /// Nodal x, u and w of the beam for generalized displacements d (snapshot.hpp; a modal beam:
   /// the modal part only).
   void deformed_shape(const ConstVectorRef& d, Snapshot& out) const;
+  /// "beam w at x = 4 m", "beam mode 3" (generalized coordinate k < n; rates of k - n add " rate").
+  [[nodiscard]] std::string coordinate_name(Eigen::Index k) const;
   /// f = −K d − C v in generalized coordinates (f is resized).
   void internal_force(const ConstVectorRef& d, const ConstVectorRef& v, Eigen::VectorXd& f) const;
   /// f ← M⁻¹ f (nodal); nothing for a modal beam (M = I).

@@ -66,6 +66,9 @@ class CoupledSystem : public OdeSystem {
   /// The first and last time anything was on the beam (known in advance or recorded).
   [[nodiscard]] virtual std::pair<double, double> crossing_window(double t_end_s) const = 0;
   [[nodiscard]] virtual int beam_coordinates() const = 0;
+  /// A readable name of state component i ("beam w at x = 4 m", "car.front.y rate"): names the
+  /// states that limit the step size in the run summary.
+  [[nodiscard]] virtual std::string state_name(Eigen::Index i) const { return "y[" + std::to_string(i) + "]"; }
   /// The deformed beam and the moving bodies at (t, y), for animation output; false when the
   /// system has none to give.
   [[nodiscard]] virtual bool snapshot(double /*t*/, const Vector& /*y*/, Snapshot& /*out*/) const { return false; }

@@ -60,6 +60,7 @@ class MovingLoadSystem final : public CoupledSystem {
   [[nodiscard]] int beam_coordinates() const override { return n_; }
   [[nodiscard]] std::vector<double> modal_frequencies_Hz() const override { return beam_.modal_frequencies_Hz(); }
   [[nodiscard]] bool snapshot(double t, const Vector& y, Snapshot& out) const override;
+  [[nodiscard]] std::string state_name(Eigen::Index i) const override;
 
   [[nodiscard]] const SimulationSpec& spec() const { return spec_; }
   [[nodiscard]] bool modal() const { return spec_.reduction.enabled; }

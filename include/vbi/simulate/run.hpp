@@ -74,6 +74,14 @@ struct RunSummary {
   int beam_coordinates = 0;
   std::vector<double> modal_frequencies_Hz;
   IntegratorStats stats;
+  /// The states whose local error limited the steps most: each one's share of Σ over accepted
+  /// steps of (|e_i| w_i)², largest first (at most 5; names from CoupledSystem::state_name at
+  /// the end of the run).
+  struct ErrorDriver {
+    std::string state;
+    double share = 0.0;
+  };
+  std::vector<ErrorDriver> error_drivers;
   double wall_time_s = 0.0;
 };
 

@@ -90,6 +90,8 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] int beam_coordinates() const override { return n_; }
   [[nodiscard]] std::vector<double> modal_frequencies_Hz() const override;
   [[nodiscard]] bool snapshot(double t, const Vector& y, Snapshot& out) const override;
+  /// Vehicle states by their coordinate in the current partition ("car.front.y rate").
+  [[nodiscard]] std::string state_name(Eigen::Index i) const override;
 
   [[nodiscard]] const VehicleSimulationSpec& spec() const { return spec_; }
   [[nodiscard]] std::size_t vehicle_count() const { return vehicles_.size(); }
