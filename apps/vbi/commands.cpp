@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -457,6 +458,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   std::atomic<std::size_t> reused{0};
   std::mutex print_mutex;
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) != 0;
+  const auto sweep_start = std::chrono::steady_clock::now();
   auto grid_point = [&](std::size_t index, std::vector<std::size_t>& digits) {
     digits.assign(varied.size(), 0);
     for (std::size_t k = varied.size(); k-- > 0;) {
@@ -501,7 +503,10 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       const std::size_t finished = ++done;
       if (progress) {
         const std::lock_guard lock(print_mutex);
-        fmt::print(stderr, "\rsweep: {}/{} runs", finished, total);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
+        const double remaining = elapsed * static_cast<double>(total - finished) / static_cast<double>(finished);
+        fmt::print(stderr, "\r\033[Ksweep: {}/{} runs, {:.1f} s elapsed{}", finished, total, elapsed,
+                   finished < total ? fmt::format(", ETA {:.1f} s", remaining) : "");
       }
     }
   };

@@ -83,6 +83,14 @@ TEST(RunProgress, TerminalShowsSimulatedTimeOfTotalWithAnEtaAndClearsTheLine) {
   EXPECT_EQ(r.terminal.substr(r.terminal.size() - 4), "\r\x1b[K");
 }
 
+TEST(RunProgress, SweepShowsRunsDoneOfTotalWithAnEta) {
+  const TerminalRun r = run_on_terminal({"sweep", table1(), "--vary", "load.speed=200:400:3", "-o", fresh("sweep")});
+  EXPECT_EQ(r.exit_code, 0) << r.terminal;
+  EXPECT_NE(r.terminal.find("sweep: 1/3 runs, "), std::string::npos) << r.terminal;
+  EXPECT_NE(r.terminal.find("ETA"), std::string::npos) << r.terminal;
+  EXPECT_NE(r.terminal.find("sweep: 3/3 runs, "), std::string::npos) << r.terminal;
+}
+
 TEST(RunProgress, QuietRunPrintsNothingEvenOnATerminal) {
   const TerminalRun r = run_on_terminal({"run", table1(), "-q", "-o", fresh("quiet")});
   EXPECT_EQ(r.exit_code, 0);
