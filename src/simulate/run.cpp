@@ -14,6 +14,12 @@
 namespace vbi {
 namespace {
 
+// A run that cannot go on for a reason with its own advice (the message says what to try).
+class RunGuardError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 double shape_w(const BeamModel& beam, double x, const Eigen::VectorXd& active) {
   return beam.interpolate(x, active)(1);
 }
@@ -314,10 +320,11 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
         // 200 events within a millionth of the run: the events chatter (Zeno-like).
         if (recent_events.size() == static_cast<std::size_t>(chatter_events) &&
             recent_events.back() - recent_events.front() < 1e-6 * t_end) {
-          throw std::runtime_error(fmt::format(
+          throw RunGuardError(fmt::format(
               "contact events chatter: {} events within {:.3g} s up to t = {:.9g} s (step h = {:.3g} s): the contact "
-              "is too stiff for this integrator — try integrator.method = \"bdf\", a smaller Hertz stiffness, "
-              "or contact damping",
+              "is too stiff for this integrator or not resolved by its tolerances — try integrator.method = \"bdf\", "
+              "tighter tolerances (atol times the deflection scale must be well below the contact overlap, "
+              "~1e-5 m for a steel wheel), contact damping, or a smaller Hertz stiffness",
               chatter_events, recent_events.back() - recent_events.front(), t_now, integrator.stats().last_step));
         }
       } else if (result == AdvanceResult::ReachedStop && t_now < t_end) {
@@ -337,6 +344,9 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
   } catch (const IntegrationError& e) {
     summary.status = RunStatus::Failed;
     summary.message = fmt::format("{}; {}", e.what(), hint_for(control.integrator));
+  } catch (const RunGuardError& e) {
+    summary.status = RunStatus::Failed;
+    summary.message = fmt::format("{} (last completed step at t = {:.9g} s)", e.what(), t_prev);
   } catch (const std::runtime_error& e) {
     summary.status = RunStatus::Failed;
     summary.message =

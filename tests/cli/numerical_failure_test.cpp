@@ -42,6 +42,8 @@ TEST(NumericalFailure, ChatteringStiffContactFailsWithAHintAndKeepsTheHistory) {
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
   EXPECT_NE(summary.find("contact events chatter: 200 events within"), std::string::npos) << summary;
   EXPECT_NE(summary.find("try integrator.method = \\\"bdf\\\""), std::string::npos);
+  // Chattering contact is cured by resolving it, never by loosening the tolerances.
+  EXPECT_EQ(summary.find("looser tolerances"), std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(dir / "out" / "history.csv"));
 }
 
