@@ -42,8 +42,12 @@ std::string summary_json(const RunSummary& s, const SummaryContext& spec, const 
   for (std::size_t i = 0; i < s.probes.size(); ++i) {
     const ProbeSummary& p = s.probes[i];
     const Extreme& am = abs_max(p);
-    j += fmt::format("    {}: {{\"quantity\": {}, \"unit\": {}, \"x_m\": {}, ", quoted(p.probe.name),
-                     quoted(p.quantity), quoted(p.unit), number(p.probe.x_m));
+    // x only where the probe reads the beam at a position (not a moving mass's or a body's state).
+    const bool at_x = p.quantity == "deflection" || p.quantity == "velocity" || p.quantity == "acceleration" ||
+                      p.quantity == "longitudinal" || p.quantity == "rotation";
+    j += fmt::format("    {}: {{\"quantity\": {}, \"unit\": {}, ", quoted(p.probe.name), quoted(p.quantity),
+                     quoted(p.unit));
+    if (at_x) j += fmt::format("\"x_m\": {}, ", number(p.probe.x_m));
     j += fmt::format("\"max\": {}, \"t_max_s\": {}, \"min\": {}, \"t_min_s\": {}, \"abs_max\": {}, \"t_abs_max_s\": {}",
                      number(p.max.value), number(p.max.t_s), number(p.min.value), number(p.min.t_s),
                      number(std::abs(am.value)), number(am.t_s));
