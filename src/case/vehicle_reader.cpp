@@ -53,9 +53,10 @@ WheelSpec read_wheel(TableReader& w, const MultibodyTables& m) {
   const std::string law = w.choice_or("contact", {"hertz", "linear", "rigid"}, "hertz");
   s.law = law == "linear" ? ContactLaw::Linear : law == "rigid" ? ContactLaw::Rigid : ContactLaw::Hertz;
   if (s.law == ContactLaw::Rigid) {
-    w.fail("contact", "\"rigid\" contact is not available for vehicles yet; use \"hertz\" or a stiff \"linear\" spring");
-  }
-  if (s.law == ContactLaw::Hertz) {
+    for (const char* key : {"stiffness", "damping", "E_wheel", "E_beam", "poisson_wheel", "poisson_beam"}) {
+      if (w.has(key)) w.fail(key, "not for contact = \"rigid\" (the wheel stays on the surface)");
+    }
+  } else if (s.law == ContactLaw::Hertz) {
     if (auto k = w.optional_quantity("stiffness", dim::hertz_stiffness, Range::positive())) {
       s.hertz_N_per_m1_5 = *k;
       for (const char* key : {"E_wheel", "E_beam", "poisson_wheel", "poisson_beam"}) {
@@ -76,6 +77,10 @@ WheelSpec read_wheel(TableReader& w, const MultibodyTables& m) {
   }
   s.damping_N_s_per_m = w.quantity_or("damping", dim::damping, 0.0, Range::non_negative());
   const std::string braking = w.choice_or("braking", {"free", "locked", "torque"}, "free");
+  if (s.law == ContactLaw::Rigid && braking != "free") {
+    w.fail("braking", "rigid contact is for free-rolling wheels (braking and drive torques need \"hertz\" or "
+                      "\"linear\" contact)");
+  }
   s.traction = braking == "locked"   ? WheelTraction::Locked
                : braking == "torque" ? WheelTraction::Torque
                                      : WheelTraction::FreeRolling;
@@ -250,6 +255,17 @@ VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec, const BeamMo
   sim.integrator = spec.integrator;
   sim.probes = spec.vehicles->probes;
   sim.restart_at_nodes = spec.restart_at_nodes;
+  for (const VehicleSpec& v : sim.vehicles) {
+    for (const WheelSpec& w : v.wheels) {
+      if (w.law == ContactLaw::Rigid && sim.integrator.method == IntegrationMethod::Bdf &&
+          sim.integrator.linear == LinearSolverKind::SystemProvided) {
+        throw CaseError(where, "integrator.linear",
+                        ": rigid wheel contact couples the wheel forces algebraically, which vbi's structured "
+                        "Newton solve does not model: use integrator.linear = \"dense\" with BDF, or the Adams "
+                        "method");
+      }
+    }
+  }
   // Default end: the last wheel leaves the bridge at the vehicles' initial speeds, plus as long
   // again for free vibration. A braked or parked vehicle needs output.t_end.
   double enter = std::numeric_limits<double>::infinity(), leave = 0.0;

@@ -30,6 +30,7 @@ struct VehicleBridgeSystem::Vehicle {
   std::unique_ptr<mbd::PartitionedDynamics> dynamics;
   Eigen::Index ni = 0;
   Eigen::Index offset = 0;  // of [q_i, q̇_i] in y
+  double rigid_static_N_per_m = 0.0;  // rigid wheels in the static start (rigid_static_overlap_m)
   Eigen::VectorXd external, qddi;
   std::vector<WheelContact> contact;
   std::vector<int> bracket;  // per wheel: the number of beam nodes at or behind the contact point
@@ -52,13 +53,22 @@ constexpr double relative_perturbation = 1e-7;
 
 inline double saturate(double x) { return std::clamp(x, -1.0, 1.0); }
 
-inline double normal_force(const WheelSpec& w, double delta, double rate) {
+/// Rigid wheels in the static start: a stiff linear spring finds the loads (the overlap it
+/// leaves, 1e-8 m of a wheel's share of the load, is what the constraint then closes).
+constexpr double rigid_static_overlap_m = 1e-8;
+/// Baumgarte rate of the rigid contact constraint (1/s): e'' + 2 a e' + a² e = 0 pulls the drift
+/// of y − R − w back (critically damped, time constant 10 ms).
+constexpr double rigid_drift_rate = 100.0;
+
+/// The normal force of a compliant wheel (Hertz, linear; rigid wheels in the static start use
+/// `rigid_static_N_per_m`); rigid wheels in motion get theirs from the coupled solve.
+inline double normal_force(const WheelSpec& w, double delta, double rate, double rigid_static_N_per_m = 0.0) {
   if (!(delta > 0.0)) return 0.0;
   double f = 0.0;
   switch (w.law) {
     case ContactLaw::Hertz: f = w.hertz_N_per_m1_5 * delta * std::sqrt(delta); break;
     case ContactLaw::Linear: f = w.linear_N_per_m * delta; break;
-    case ContactLaw::Rigid: break;
+    case ContactLaw::Rigid: f = rigid_static_N_per_m * delta; break;
   }
   return std::max(0.0, f + w.damping_N_s_per_m * rate);
 }
@@ -72,6 +82,7 @@ inline double contact_potential(const WheelSpec& w, double delta) {
 /// The overlap under a wheel load N, to start the static solution from a touching wheel.
 inline double overlap_for(const WheelSpec& w, double load_N) {
   if (w.law == ContactLaw::Hertz) return std::pow(load_N / w.hertz_N_per_m1_5, 2.0 / 3.0);
+  if (w.law == ContactLaw::Rigid) return rigid_static_overlap_m;
   return load_N / w.linear_N_per_m;
 }
 
@@ -93,8 +104,11 @@ inline void check_spec(const VehicleSimulationSpec& spec) {
       used.push_back(w.body);
       if (!(w.radius_m > 0.0)) throw std::invalid_argument(fmt::format("{}: radius {} m must be > 0", wh, w.radius_m));
       if (w.law == ContactLaw::Rigid) {
-        throw std::invalid_argument(wh + ": contact law \"rigid\" is not available for vehicles yet (use \"hertz\" "
-                                         "or a stiff \"linear\" spring)");
+        if (w.traction != WheelTraction::FreeRolling) {
+          throw std::invalid_argument(wh + ": rigid contact is for free-rolling wheels (braking or a drive torque "
+                                           "needs \"hertz\" or \"linear\" contact)");
+        }
+        if (w.damping_N_s_per_m != 0.0) throw std::invalid_argument(wh + ": rigid contact has no contact damping");
       }
       if (w.law == ContactLaw::Hertz && !(w.hertz_N_per_m1_5 > 0.0)) {
         throw std::invalid_argument(wh + ": the Hertz constant must be > 0");

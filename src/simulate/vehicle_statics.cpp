@@ -234,6 +234,21 @@ void VehicleBridgeSystem::solve_static_start() {
     Vehicle& v = *vehicles_[k];
     const double speed = spec_.vehicles[k].speed_m_per_s;
     mbd::State s{v.dynamics->q(), Eigen::VectorXd::Zero(v.dynamics->q().size())};
+    // Rigid wheels: the stiff static-start spring left an overlap of ~rigid_static_overlap_m;
+    // lift the vehicle by the mean of them so that the constraint y − R − w = 0 holds (exactly
+    // for one rigid wheel or equal loads; otherwise to their spread, a fraction of 1e-8 m).
+    double lift = 0.0;
+    int rigid = 0;
+    for (std::size_t i = 0; i < v.wheels.size(); ++i) {
+      if (v.wheels[i].law != ContactLaw::Rigid) continue;
+      lift += v.contact[i].overlap_m;
+      ++rigid;
+    }
+    if (rigid > 0) {
+      for (std::size_t b = 0; b < v.model.bodies.size(); ++b) {
+        s.q[mbd::coordinate_index(static_cast<mbd::BodyIndex>(b), mbd::Coordinate::Y)] += lift / rigid;
+      }
+    }
     const Eigen::VectorXd given = spec_.vehicles[k].initial.qd;
     for (std::size_t b = 0; b < v.model.bodies.size(); ++b) {
       const auto body = static_cast<mbd::BodyIndex>(b);

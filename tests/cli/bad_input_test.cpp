@@ -47,6 +47,9 @@ name = "midspan"
 x = "0.3125 m"
 )";
 
+const std::string kLoad = "[load]\nkind = \"force\"\nspeed = \"37 km/h\"\nforce = \"349 kgf\"\n";
+const std::string kRigidWheel = "[[vehicles]]\nspeed = \"37 km/h\"\nstart = \"-0.2 m\"\n[[vehicles.bodies]]\nname = \"wheel\"\nmass = \"10 kg\"\ninertia = \"0.1 kg m^2\"\ny = \"0.1 m\"\n[[vehicles.wheels]]\nbody = \"wheel\"\nradius = \"0.1 m\"\ncontact = \"rigid\"\n";
+
 struct BadInput {
   const char* name;
   std::vector<std::pair<std::string, std::string>> replace;  // applied in order, first match
@@ -396,6 +399,22 @@ const std::vector<BadInput> bad_inputs = {
      "",
      {"sweep", "--vary", "load.sped=1,2"},
      "error: --vary load.sped=1,2: load.sped: unknown key; did you mean 'speed'?"},
+    // A one-wheel vehicle instead of the load (kRigidWheel), broken in one way each.
+    {"RigidWheelWithAStiffness",
+     {{kLoad, kRigidWheel + "stiffness = \"1e9 N/m\"\n"}},
+     "",
+     {"run"},
+     "error: CASE:29:13: vehicles[0].wheels[0].stiffness = \"1e9 N/m\": not for contact = \"rigid\" (the wheel stays on the surface)"},
+    {"RigidWheelThatBrakes",
+     {{kLoad, kRigidWheel + "braking = \"locked\"\nfriction = 0.5\n"}},
+     "",
+     {"run"},
+     "error: CASE:29:11: vehicles[0].wheels[0].braking = \"locked\": rigid contact is for free-rolling wheels (braking and drive torques need \"hertz\" or \"linear\" contact)"},
+    {"RigidWheelWithTheStructuredNewtonSolve",
+     {{kLoad, kRigidWheel}, {"method = \"adams\"", "method = \"bdf\""}},
+     "",
+     {"run"},
+     "error: CASE: integrator.linear: rigid wheel contact couples the wheel forces algebraically, which vbi's structured Newton solve does not model: use integrator.linear = \"dense\" with BDF, or the Adams method"},
 };
 
 std::string shell_quote(const std::string& s) {

@@ -90,6 +90,70 @@ TEST(VehicleLimits, RigidSuspensionOnOneWheelReproducesTheHertzMovingMass) {
   }
 }
 
+// The same cart on a rigid wheel (contact = rigid: the wheel centre stays R above the deflected
+// beam, the normal force is a Lagrange multiplier of the coupled beam–vehicle accelerations) is
+// the moving mass in continuous contact of MovingLoadSystem (which moves the mass's inertia into
+// the beam's mass matrix): two formulations of the same equations. Adams at rtol = atol = 1e-10.
+TEST(VehicleLimits, CartOnARigidWheelReproducesTheMovingMassInContinuousContact) {
+  for (double alpha : {0.1, 0.5}) {
+    SimulationSpec mass = hertz_mass(alpha, -0.05);
+    mass.load.kind = MovingSystemKind::MassContinuous;
+    mass.integrator.method = IntegrationMethod::Adams;
+    mass.integrator.nonlinear = NonlinearSolverKind::FixedPoint;
+    VehicleSpec v;
+    v.name = "cart";
+    v.model.bodies = {mbd::Body{"body", 300.0, 2.0}, mbd::Body{"wheel", 49.0, 0.3}};
+    v.model.constraints.emplace_back(mbd::RevoluteJoint{"axle", 0, mbd::Vec2::Zero(), 1, mbd::Vec2::Zero()});
+    v.initial = mbd::zero_state(v.model);
+    mbd::set_body(v.initial, 0, mbd::Vec2(-0.05, 0.1), 0.0);
+    mbd::set_body(v.initial, 1, mbd::Vec2(-0.05, 0.1), 0.0);
+    v.speed_m_per_s = mass.load.path.speed_m_per_s;
+    v.wheels = {wheel_on(1, 0.1, ContactLaw::Rigid)};
+    VehicleSimulationSpec spec = testing::vehicle_run(mass.beam, {v}, mass.t_end_s);
+    spec.integrator = mass.integrator;
+    spec.output_interval_s = mass.output_interval_s;
+    spec.probes = {testing::beam_probe("midspan", testing::L / 2),
+                   testing::wheel_probe("contact", 0, WheelQuantity::ContactForce),
+                   testing::wheel_probe("gap", 0, WheelQuantity::Overlap)};
+    testing::Collect a, b;
+    const RunSummary ra = run_simulation(mass, &a);
+    const RunSummary rb = run_vehicle_simulation(spec, &b);
+    ASSERT_EQ(ra.status, RunStatus::Ok) << ra.message;
+    ASSERT_EQ(rb.status, RunStatus::Ok) << rb.message;
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    const std::size_t wa = a.column("midspan_m"), wb = b.column("midspan_m");
+    const std::size_t fa = a.column("contact_N"), fb = b.column("contact_N"), gap = b.column("gap_m");
+    ASSERT_LT(fa, a.columns.size());
+    ASSERT_LT(gap, b.columns.size());
+    const double w_static = 4.32e-6, weight = 349.0 * g0;
+    // Both are continuous-contact models: compare while the contact force is compressive (the
+    // heavy mass lifts off near the end at α = 0.1: both report it, at the same time).
+    ASSERT_EQ(ra.valid_until_s.has_value(), rb.valid_until_s.has_value()) << "alpha = " << alpha;
+    const double valid = ra.valid_until_s.value_or(mass.t_end_s);
+    if (ra.valid_until_s) {
+      EXPECT_NEAR(*rb.valid_until_s, *ra.valid_until_s, 1e-6 * mass.t_end_s);
+    }
+    double dw = 0.0, df = 0.0, drift = 0.0;
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+      if (a.rows[i][0] > valid) break;
+      dw = std::max(dw, std::abs(a.rows[i][wa] - b.rows[i][wb]));
+      // Relative to the force itself where it exceeds the weight (at α = 0.5 it climbs to ~800
+      // times the weight just before lift-off near the far support: the beam's curvature at speed).
+      df = std::max(df, std::abs(a.rows[i][fa] - b.rows[i][fb]) / std::max(weight, std::abs(a.rows[i][fa])));
+      drift = std::max(drift, std::abs(b.rows[i][gap]));
+    }
+    // Both integrate the same equations at 1e-10 (measured: 9e-9 and 2e-7 of the static
+    // deflection, 2e-7 and 1e-7 of the force); 1e-6 leaves room for different step sequences.
+    EXPECT_LT(dw, 1e-6 * w_static) << "alpha = " << alpha;
+    EXPECT_LT(df, 1e-6) << "alpha = " << alpha;
+    EXPECT_LT(drift, 1e-12) << "alpha = " << alpha;  // the constraint holds (measured ~1e-15 m)
+    EXPECT_NEAR(rb.probes[0].impact_factor->value, ra.probes[0].impact_factor->value, 1e-6);
+    std::printf("[ measured ] alpha %.1f: rigid-wheel cart vs continuous moving mass: max |dw| = %.2e of w_static, "
+                "max |dN| = %.2e of max(N, weight), max |y - R - w| = %.2e m; %ld vs %ld steps\n",
+                alpha, dw / w_static, df, drift, rb.stats.steps, ra.stats.steps);
+  }
+}
+
 // A wheel of 0.1 g pressed by a constant force P (no gravity): its inertia forces m ẅ are
 // negligible, so the beam sees P at the wheel: the moving load. The Table 1 load P = 349 kgf
 // crossing at α = 0.25. The difference scales with the wheel's share of the beam's mass,

@@ -67,7 +67,17 @@ class ModalSprungMass final : public OdeSystem {
   }
 };
 
-TEST(YangYauBenchmark, SprungMassCrossingMatchesAnIndependentModalSolution) {
+// The wheel of the vbi model: a stiff linear spring standing in for continuous contact, or the
+// rigid (continuous, bilateral) contact itself.
+void run_benchmark(bool rigid_wheel, double tolerance);
+
+TEST(YangYauBenchmark, SprungMassCrossingMatchesAnIndependentModalSolution) { run_benchmark(false, 2e-3); }
+
+// Rigid contact is the reference's own assumption (the contact point follows the beam): only
+// the FE discretisation (3.4e-4 at 8 elements) and the 1 kg of axle and wheel remain.
+TEST(YangYauBenchmark, SprungMassOnARigidWheelMatchesTheIndependentModalSolution) { run_benchmark(true, 1e-3); }
+
+void run_benchmark(bool rigid_wheel, double tolerance) {
   const double t_end = L / v;
   const int samples = 200;
   // Reference.
@@ -119,9 +129,15 @@ TEST(YangYauBenchmark, SprungMassCrossingMatchesAnIndependentModalSolution) {
   // The stiff contact stands in for continuous contact; damped critically for the 1 kg below
   // it, c = 2 √(k_c m), so its own 7e4 Hz mode does not ring (δ̇ ≈ 0 along the crossing).
   wheel.damping_N_s_per_m = 2.0 * std::sqrt(k_contact * 1.0);
+  if (rigid_wheel) {
+    wheel.law = ContactLaw::Rigid;
+    wheel.linear_N_per_m = 0.0;
+    wheel.damping_N_s_per_m = 0.0;
+  }
   car.wheels = {wheel};
   VehicleSimulationSpec spec = testing::vehicle_run(beam, {car}, t_end);
   spec.integrator.rtol = spec.integrator.atol = 1e-6;
+  if (rigid_wheel) spec.integrator.linear = LinearSolverKind::DenseDifferenceQuotient;  // rigid contact: CVODE's own Jacobian
   spec.output_interval_s = t_end / samples;
   spec.probes = {testing::beam_probe("midspan", L / 2), testing::body_probe("mass", 0, MechanismQuantity::Y)};
   testing::Collect history;
@@ -137,11 +153,13 @@ TEST(YangYauBenchmark, SprungMassCrossingMatchesAnIndependentModalSolution) {
     dw = std::max(dw, std::abs(history.rows[i][2] - w_ref[i]));
     dz = std::max(dz, std::abs(history.rows[i][4] - z0 - z_ref[i]));
   }
-  EXPECT_LT(dw, 2e-3 * w_peak);
-  EXPECT_LT(dz, 2e-3 * z_peak);
-  std::printf("[ measured ] Yang & Yau: mid-span peak %.6e m (reference), |dw| <= %.2e of it; mass peak %.6e m, "
+  EXPECT_FALSE(r.valid_until_s) << "the wheel would leave the beam at t = " << *r.valid_until_s;
+  EXPECT_LT(dw, tolerance * w_peak);
+  EXPECT_LT(dz, tolerance * z_peak);
+  std::printf("[ measured ] Yang & Yau (%s wheel): mid-span peak %.6e m (reference), |dw| <= %.2e of it; mass peak %.6e m, "
               "|dz| <= %.2e of it; vbi %ld steps, %.3f s wall\n",
-              w_peak, dw / w_peak, z_peak, dz / z_peak, r.stats.steps, r.wall_time_s);
+              rigid_wheel ? "rigid" : "stiff linear", w_peak, dw / w_peak, z_peak, dz / z_peak, r.stats.steps,
+              r.wall_time_s);
 }
 
 }  // namespace

@@ -82,6 +82,8 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] double position_m(double t, const Vector& y) const override;
   [[nodiscard]] bool loaded(double t, const Vector& y) const override;
   [[nodiscard]] std::optional<double> watched_contact_force(double t, const Vector& y) const override;
+  /// Rigid (bilateral) wheels: a contact_valid column, 0 after the first lift-off.
+  [[nodiscard]] bool reports_validity() const override { return !rigid_wheels_.empty(); }
   [[nodiscard]] std::vector<double> break_times(double) const override { return {}; }
   void on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) override;
   bool after_step(double t, Vector& y, RunSummary& summary) override;
@@ -122,6 +124,20 @@ class VehicleBridgeSystem final : public CoupledSystem {
   void vehicle_jacobian(Vehicle& v, double t, const ConstVectorRef& z, const ConstVectorRef& zdot,
                         Eigen::MatrixXd& a, Eigen::MatrixXd& bs, Eigen::MatrixXd& cz, Eigen::MatrixXd& ds) const;
   void accelerate(Vehicle& v, double t, VectorRef zdot) const;
+  /// The generalized forces of the wheels' contact (and drive torques) on vehicle v.
+  void contact_loads(Vehicle& v) const;
+  /// Rigid wheels: their normal forces from the coupled acceleration balance of the beam and
+  /// every vehicle (the constraint y − R − w(x) = 0 at acceleration level, with Baumgarte terms).
+  void solve_rigid_contacts(double t, const ConstVectorRef& d, const ConstVectorRef& dv) const;
+  /// Where the road's slope jumps under a rigid wheel (onto and off the bridge), the contact
+  /// velocity ė = ẏ − ẇ − ẋ w' jumps: an impulse P per rigid wheel (the same coupled operator as
+  /// the accelerations) makes ė = 0 again. Changes y (vehicle and beam velocities); returns P (N s,
+  /// pressing +).
+  Eigen::VectorXd rigid_impact(double t, Vector& y) const;
+  struct RigidCoupling;
+  /// The coupled response of the rigid wheels at the current evaluation: the matrix A (ë_i per
+  /// unit λ_j, or ė_i per unit impulse), and what a unit force does to each vehicle and the beam.
+  void rigid_coupling(double t, const ConstVectorRef& d, const ConstVectorRef& dv, RigidCoupling& out) const;
   void solve_static_start();
   void set_brackets(double t, const Vector& y);
   [[nodiscard]] double body_probe(std::size_t k, const MechanismProbe& probe, double t, const Vector& y) const;
@@ -142,6 +158,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   // Crossing window recorded from the node events.
   double first_on_ = -1.0, last_off_ = -1.0;
   bool static_phase_ = false;  // solving the initial statics: drive torques off
+  std::vector<std::pair<std::size_t, std::size_t>> rigid_wheels_;  // (vehicle, wheel) with rigid contact
   // Evaluation cache: the vehicles' workspaces hold the evaluation at (cached_t_, cached_y_).
   mutable bool cache_valid_ = false;
   mutable double cached_t_ = 0.0;
