@@ -6,6 +6,8 @@
 // value leaves room for other platforms' rounding, not for changed physics.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "cli_fixtures.hpp"
@@ -93,6 +95,30 @@ TEST(VehicleCases, BrakingCaseStopsNearThePapersTimeOnTheElasticAndTheRigidBridg
   EXPECT_NE(b.find("\"representation\": \"rigid\""), std::string::npos);
   EXPECT_GT(json_number(a, "max", a.find("\"mid2_u\": {")), 1e-5);
   EXPECT_EQ(json_number(b, "max", b.find("\"mid2_u\": {")), 0.0);
+}
+
+// The Table 3 vehicle on rigid (continuous) wheels: the rear wheel rolls from the approach onto
+// the bridge end A, which the front wheel (0.6 m ahead) has already tilted down. Following that
+// kink takes a tensile impulse, so a rigid wheel would leave the road there: vbi reports the
+// lift-off where the rear wheel reaches x = 0, at t = (1.55 + 0.6) m / (50 km/h) = 0.15480 s.
+TEST(VehicleCases, RigidWheelsLiftOffWhereTheRearWheelEntersTheTiltedBridgeEnd) {
+  const fs::path dir = fresh("rigid");
+  fs::create_directories(dir);
+  std::string text = read(case_path("bridge_3span_vehicle.toml"));
+  for (const std::string key : {"E_wheel = \"206 GPa\"\n", "poisson_wheel = 0.29\n", "E_beam = \"205.6 GPa\"\n",
+                                "poisson_beam = 0.30\n"}) {
+    for (auto at = text.find(key); at != std::string::npos; at = text.find(key)) text.erase(at, key.size());
+  }
+  for (auto at = text.find("contact = \"hertz\""); at != std::string::npos; at = text.find("contact = \"hertz\"")) {
+    text.replace(at, 17, "contact = \"rigid\"");
+  }
+  std::ofstream(dir / "rigid.toml") << text;
+  const Result r = run_vbi("run " + (dir / "rigid.toml").string() + " --set integrator.linear=dense -o " +
+                           (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("contact: car.rear lift_off at t = 0.1548"), std::string::npos) << r.output;
+  const std::string summary = read(dir / "out" / "summary.json");
+  EXPECT_NEAR(json_number(summary, "valid_until_s"), 2.15 / (50 / 3.6), 1e-5);
 }
 
 TEST(VehicleCases, SpeedSweepWritesOneRowPerSpeed) {

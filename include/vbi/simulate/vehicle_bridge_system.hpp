@@ -134,6 +134,9 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// the accelerations) makes ė = 0 again. Changes y (vehicle and beam velocities); returns P (N s,
   /// pressing +).
   Eigen::VectorXd rigid_impact(double t, Vector& y) const;
+  /// The rigid wheels at an event: lift-off roots, the impact where the road's slope jumps, and
+  /// a tensile impulse or force right after it (vehicle_rigid_contact.cpp).
+  void rigid_events(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) const;
   struct RigidCoupling;
   /// The coupled response of the rigid wheels at the current evaluation: the matrix A (ë_i per
   /// unit λ_j, or ė_i per unit impulse), and what a unit force does to each vehicle and the beam.

@@ -1,0 +1,195 @@
+// VehicleBridgeSystem's rigid (continuous) wheel contact: the wheels' normal forces as
+// multipliers of the coupled beam–vehicle accelerations, and the impulses where the road's slope
+// jumps (theory.md, "Vehicles on the beam").
+
+#include "vehicle_internal.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+namespace vbi {
+
+using namespace vehicle_detail;
+
+// The rigid wheels' coupling at one evaluation (all accelerations are affine in their forces).
+struct VehicleBridgeSystem::RigidCoupling {
+  Eigen::MatrixXd A;                      // ë_i per unit λ_j (= ė_i per unit impulse)
+  Eigen::VectorXd e_acc0;                 // ë_i with λ = 0 (Baumgarte terms excluded)
+  std::vector<Eigen::MatrixXd> vehicle;   // per vehicle: Δq̈ per unit λ of each rigid wheel (columns: all R)
+  Eigen::MatrixXd beam;                   // Δd̈ per unit λ_j
+};
+
+void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, const ConstVectorRef& dv,
+                                         RigidCoupling& out) const {
+  // Unknowns: the normal forces λ of the rigid wheels. Every acceleration is affine in them: the
+  // vehicles' through their augmented systems (a unit force on each rigid wheel of the same
+  // vehicle), the beam's through M⁻¹ (a unit load at each wheel on it). The constraint
+  // e = y − R − w(x) = 0 of each wheel, differentiated twice along the moving contact point:
+  //   ë = ÿ − (N_w d̈ + 2 ẋ N_w' ḋ + ẋ² N_w'' d + ẍ N_w' d).
+  const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
+  for (const auto& [k, i] : rigid_wheels_) vehicles_[k]->contact[i].normal_N = 0.0;
+  Eigen::VectorXd ydd0(R), xdd0(R), scratch;
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(R, R), X = Eigen::MatrixXd::Zero(R, R);
+  out.vehicle.assign(vehicles_.size(), Eigen::MatrixXd());
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    Vehicle& v = *vehicles_[k];
+    std::vector<Eigen::Index> mine;
+    for (Eigen::Index r = 0; r < R; ++r) {
+      if (rigid_wheels_[static_cast<std::size_t>(r)].first == k) mine.push_back(r);
+    }
+    if (mine.empty()) continue;
+    auto index_of = [&](Eigen::Index r, mbd::Coordinate c) {
+      return mbd::coordinate_index(v.wheels[rigid_wheels_[static_cast<std::size_t>(r)].second].body, c);
+    };
+    contact_loads(v);
+    scratch.resize(v.ni);
+    v.dynamics->solve_accelerations(t, v.external, scratch);
+    const Eigen::VectorXd base = v.dynamics->qdd();
+    out.vehicle[k] = Eigen::MatrixXd::Zero(base.size(), R);
+    for (const Eigen::Index r : mine) {
+      ydd0(r) = base[index_of(r, mbd::Coordinate::Y)];
+      xdd0(r) = base[index_of(r, mbd::Coordinate::X)];
+    }
+    for (const Eigen::Index c : mine) {
+      v.external[index_of(c, mbd::Coordinate::Y)] += 1.0;
+      v.dynamics->solve_accelerations(t, v.external, scratch);
+      v.external[index_of(c, mbd::Coordinate::Y)] -= 1.0;
+      out.vehicle[k].col(c) = v.dynamics->qdd() - base;
+      for (const Eigen::Index r : mine) {
+        Y(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::Y), c);
+        X(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::X), c);
+      }
+    }
+  }
+  // The beam: its acceleration without the rigid wheels' forces, and per unit force of each.
+  Eigen::VectorXd dd0 = Eigen::VectorXd::Zero(n_);
+  out.beam = Eigen::MatrixXd::Zero(n_, R);
+  if (beam_) {
+    beam_->internal_force(d, dv, dd0);
+    for (const auto& vp : vehicles_) {
+      for (std::size_t i = 0; i < vp->wheels.size(); ++i) {
+        const WheelContact& c = vp->contact[i];
+        if (c.on_beam && vp->wheels[i].law != ContactLaw::Rigid) {
+          BeamDynamics::add_point_load(shapes_[vp->first_wheel + i], -c.tangential_N, -c.normal_N, dd0);
+        }
+      }
+    }
+    beam_->apply_inverse_mass(dd0);
+    Eigen::VectorXd unit(n_);
+    for (Eigen::Index r = 0; r < R; ++r) {
+      const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+      if (!vehicles_[k]->contact[i].on_beam) continue;
+      unit.setZero();
+      BeamDynamics::add_point_load(shapes_[vehicles_[k]->first_wheel + i], 0.0, -1.0, unit);
+      beam_->apply_inverse_mass(unit);
+      out.beam.col(r) = unit;
+    }
+  }
+  out.A = Y;
+  out.e_acc0.resize(R);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+    const Vehicle& v = *vehicles_[k];
+    const WheelContact& c = v.contact[i];
+    out.A.row(r) -= c.slope * X.row(r);
+    double surface = 0.0;
+    if (beam_ && c.on_beam) {
+      const BeamDynamics::Shape& s = shapes_[v.first_wheel + i];
+      for (Eigen::Index j = 0; j < R; ++j) out.A(r, j) -= s.w_of(out.beam.col(j));
+      surface = s.w_of(dd0) + 2.0 * c.vx * s.dot(s.dw, s.mdw, dv) + c.vx * c.vx * s.dot(s.ddw, s.mddw, d);
+    }
+    out.e_acc0(r) = ydd0(r) - surface - xdd0(r) * c.slope;
+  }
+}
+
+void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d, const ConstVectorRef& dv) const {
+  RigidCoupling coupling;
+  rigid_coupling(t, d, dv, coupling);
+  // ë = −2a ė − a² e (Baumgarte: the drift of e decays, critically damped).
+  const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
+  Eigen::VectorXd b(R);
+  const double a = rigid_drift_rate;
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+    const Vehicle& v = *vehicles_[k];
+    const WheelContact& c = v.contact[i];
+    const double e = c.y_m - v.wheels[i].radius_m - c.w;  // = −δ
+    const double e_rate = c.vy - c.w_rate - c.vx * c.slope;
+    b(r) = -2.0 * a * e_rate - a * a * e - coupling.e_acc0(r);
+  }
+  const Eigen::VectorXd lambda = coupling.A.partialPivLu().solve(b);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+    vehicles_[k]->contact[i].normal_N = lambda(r);
+  }
+}
+
+Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y) const {
+  if (rigid_wheels_.empty()) return {};
+  cache_valid_ = false;
+  ensure(t, y);
+  RigidCoupling coupling;
+  rigid_coupling(t, y.head(n_), y.segment(n_, n_), coupling);
+  const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
+  Eigen::VectorXd e_rate(R);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+    const WheelContact& c = vehicles_[k]->contact[i];
+    e_rate(r) = c.vy - c.w_rate - c.vx * c.slope;
+  }
+  // Impulses P (N s) with A P = −ė: the velocity jumps are the unit-force responses times P.
+  Eigen::VectorXd impulse = coupling.A.partialPivLu().solve(-e_rate);
+  if (n_ > 0) y.segment(n_, n_) += coupling.beam * impulse;
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const Vehicle& v = *vehicles_[k];
+    if (coupling.vehicle[k].size() == 0) continue;
+    const Eigen::VectorXd jump = coupling.vehicle[k] * impulse;
+    y.segment(v.offset + v.ni, v.ni) += mbd::gather(jump, v.dynamics->partition().independent);
+  }
+  cache_valid_ = false;
+  return impulse;  // (not const above: returned by move)
+}
+
+void VehicleBridgeSystem::rigid_events(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) const {
+  if (rigid_wheels_.empty()) return;
+  // The bilateral constraint would have to pull a wheel down from here on: the results after
+  // the first lift-off are outside the model (as for a moving mass in continuous contact) and
+  // are not used in the extremes; only that first one is reported. Event e = 3 × (global wheel
+  // index) is the wheel's force root.
+  const bool valid = !summary.valid_until_s.has_value();
+  bool lift_off = false;
+  for (const auto& [k, i] : rigid_wheels_) {
+    if (!valid) break;
+    const Vehicle& v = *vehicles_[k];
+    const std::size_t e = 3 * (v.first_wheel + i);
+    if (found.at(e) >= 0) continue;
+    const std::string wheel = v.name + "." + v.wheels[i].name;
+    const bool repeated = !summary.events.empty() && summary.events.back().wheel == wheel &&
+                          summary.events.back().kind == "lift_off" &&
+                          t - summary.events.back().t_s <= 1e-9 * std::max(1.0, t);
+    if (!repeated) summary.events.push_back({"lift_off", t, v.contact[i].x_m, wheel});
+    lift_off = true;
+  }
+  // Where the road's slope jumps (onto and off the bridge) the impact keeps the wheels on it. A
+  // wheel that needs a tensile impulse (the road falls away under it, e.g. onto a sagging span),
+  // or whose force jumps to tension across the event (no root in between), would leave the
+  // road right here. Impulses below 1e-9 of the vehicle's load times 1 s are rounding.
+  const Eigen::VectorXd impulse = rigid_impact(t, y);
+  ensure(t, y);
+  for (std::size_t r = 0; r < rigid_wheels_.size() && valid && !lift_off; ++r) {
+    const auto [k, i] = rigid_wheels_[r];
+    const Vehicle& v = *vehicles_[k];
+    const WheelContact& c = v.contact[i];
+    const bool pulled = impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load(v.model);
+    if (pulled || c.normal_N < 0.0) {
+      summary.events.push_back({"lift_off", t, c.x_m, v.name + "." + v.wheels[i].name});
+      lift_off = true;
+    }
+  }
+  if (lift_off && valid) summary.valid_until_s = t;
+}
+
+}  // namespace vbi
