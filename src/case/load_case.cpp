@@ -72,7 +72,13 @@ std::vector<PathSegment> split_key_path(const std::string& key, const SourceLoca
 }
 
 void apply_override(toml::table& root, const std::string& text) {
-  const SourceLocation where{fmt::format("--set {}", text), 0, 0};
+  // Messages name the override as given, control characters escaped (\r would overwrite the line).
+  std::string shown;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    shown += u < 0x20 || u == 0x7f ? fmt::format("\\x{:02x}", u) : std::string(1, c);
+  }
+  const SourceLocation where{"--set " + shown, 0, 0};
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw CaseError(where, "", "expected KEY=VALUE (e.g. --set beam.elements_per_span=8)");
@@ -115,7 +121,12 @@ void apply_override(toml::table& root, const std::string& text) {
       if (c == '"' || c == '\\') quoted += '\\';
       quoted += c;
     }
-    parsed = toml::parse("v = " + quoted + "\"", where.file);  // keeps the --set source
+    try {
+      parsed = toml::parse("v = " + quoted + "\"", where.file);  // keeps the --set source
+    } catch (const toml::parse_error& e) {
+      // Not TOML and not a string either: control characters, invalid UTF-8.
+      throw CaseError(where, key, fmt::format(": the value cannot be read ({})", e.description()));
+    }
   }
   toml::node* node = parsed.get("v");
   // Moved, not copied: toml++ keeps a node's source region only on move, and that is how

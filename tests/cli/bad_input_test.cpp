@@ -399,6 +399,12 @@ const std::vector<BadInput> bad_inputs = {
      "",
      {"sweep", "--vary", "load.sped=1,2"},
      "error: --vary load.sped=1,2: load.sped: unknown key; did you mean 'speed'?"},
+    // Found by the fuzzer: a carriage return in a --set value (a CRLF line pasted in).
+    {"SetValueWithAControlCharacter",
+     {},
+     "",
+     {"run", "--set", "load.speed=50 km/h\r"},
+     "error: --set load.speed=50 km/h\\x0d: load.speed: the value cannot be read (Error while parsing string: unescaped control characters other than TAB (U+0009) are explicitly prohibited)"},
     // A one-wheel vehicle instead of the load (kRigidWheel), broken in one way each.
     {"RigidWheelWithAStiffness",
      {{kLoad, kRigidWheel + "stiffness = \"1e9 N/m\"\n"}},
