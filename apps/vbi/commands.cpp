@@ -35,8 +35,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path output_dir(const CommonOptions& o) { return default_output_dir(o); }
-
 // Load and build; prints the error and returns nullopt on bad input.
 struct Loaded {
   CaseSpec spec;
@@ -136,7 +134,7 @@ int modes(const CommonOptions& o) {
     shapes += "\n";
   }
   try {
-    const fs::path dir = output_dir(o);
+    const fs::path dir = default_output_dir(o);
     make_dir(dir);
     write_file_atomically(dir / "frequencies.csv", freq);
     write_file_atomically(dir / "mode_shapes.csv", shapes);
@@ -184,7 +182,7 @@ int statics(const CommonOptions& o) {
     for (const auto& s : r.reactions) fmt::print("    x = {:<8.6g} fx = {:<+14.6e} fy = {:<+14.6e} M = {:+.6e}\n", s.x_m, s.fx_N, s.fy_N, s.moment_Nm);
   }
   try {
-    const fs::path dir = output_dir(o);
+    const fs::path dir = default_output_dir(o);
     make_dir(dir);
     write_file_atomically(dir / "static.csv", nodes);
     write_file_atomically(dir / "reactions.csv", reactions);
@@ -344,7 +342,7 @@ int run(const CommonOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_bad_input;
   }
-  const fs::path dir = output_dir(o);
+  const fs::path dir = default_output_dir(o);
   if (refuse_existing(dir / "summary.json", o.force)) return exit_bad_input;
   install_signal_handlers();
   try {
@@ -428,7 +426,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       return exit_bad_input;
     }
   }
-  const fs::path dir = output_dir(o);
+  const fs::path dir = default_output_dir(o);
   const fs::path runs_dir = dir / "runs";
   if (!sw.resume) {
     if (refuse_existing(dir / "sweep.csv", o.force)) return exit_bad_input;

@@ -22,8 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path output_dir(const CommonOptions& o) { return default_output_dir(o); }
-
 std::optional<CaseSpec> load_mechanism(const CommonOptions& o) {
   try {
     CaseSpec spec = load_case(o.case_path, o.overrides);
@@ -155,7 +153,7 @@ int run_mechanism(const CommonOptions& o) {
   if (!start) return exit_bad_input;
   const double t_end = *spec->output.t_end_s;
   const double interval = spec->output.interval_s.value_or(t_end / spec->output.samples);
-  const fs::path dir = output_dir(o);
+  const fs::path dir = default_output_dir(o);
   if (fs::exists(dir / "summary.json") && !o.force) {
     fmt::print(stderr, "error: {} exists; use --force to overwrite, or -o for another directory\n",
                (dir / "summary.json").string());

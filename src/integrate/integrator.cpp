@@ -83,6 +83,8 @@ struct Integrator::Impl {
   VectorPtr atol_vector;
   Vector dky_buffer;  // aliased by dky (dense output), allocated on first use
   VectorPtr dky;
+  Vector local_error_buffer, error_weight_buffer;  // aliased by the two below, allocated on first use
+  VectorPtr local_error, error_weight;
   MatrixPtr matrix;
   LinearSolverPtr linear_solver;
   NonlinearSolverPtr nonlinear_solver;
@@ -387,14 +389,17 @@ void Integrator::dense_output(double t, int k, Vector& out) const {
 }
 
 void Integrator::weighted_local_errors(Vector& out) const {
-  const Eigen::Index n = impl_->system.size();
-  out.resize(n);
-  Vector weights(n);
-  const VectorPtr e(N_VMake_Serial(n, out.data(), impl_->ctx.get()));
-  const VectorPtr w(N_VMake_Serial(n, weights.data(), impl_->ctx.get()));
-  impl_->check(CVodeGetEstLocalErrors(impl_->mem.get(), e.get()), "CVodeGetEstLocalErrors");
-  impl_->check(CVodeGetErrWeights(impl_->mem.get(), w.get()), "CVodeGetErrWeights");
-  out = out.cwiseAbs().cwiseProduct(weights);
+  Impl& m = *impl_;
+  if (!m.local_error) {  // called after every step by the run loop: no allocation after the first
+    const Eigen::Index n = m.system.size();
+    m.local_error_buffer.resize(n);
+    m.error_weight_buffer.resize(n);
+    m.local_error.reset(N_VMake_Serial(n, m.local_error_buffer.data(), m.ctx.get()));
+    m.error_weight.reset(N_VMake_Serial(n, m.error_weight_buffer.data(), m.ctx.get()));
+  }
+  m.check(CVodeGetEstLocalErrors(m.mem.get(), m.local_error.get()), "CVodeGetEstLocalErrors");
+  m.check(CVodeGetErrWeights(m.mem.get(), m.error_weight.get()), "CVodeGetErrWeights");
+  out = m.local_error_buffer.cwiseAbs().cwiseProduct(m.error_weight_buffer);
 }
 
 int Integrator::last_order() const {

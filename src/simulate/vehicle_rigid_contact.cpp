@@ -114,11 +114,9 @@ void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d
   const double a = rigid_drift_rate;
   for (Eigen::Index r = 0; r < R; ++r) {
     const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
-    const Vehicle& v = *vehicles_[k];
-    const WheelContact& c = v.contact[i];
-    const double e = c.y_m - v.wheels[i].radius_m - c.w;  // = −δ
-    const double e_rate = c.vy - c.w_rate - c.vx * c.slope;
-    b(r) = -2.0 * a * e_rate - a * a * e - coupling.e_acc0(r);
+    const WheelContact& c = vehicles_[k]->contact[i];
+    // e = y − R − w = −δ and ė = −δ̇, from contact_forces.
+    b(r) = 2.0 * a * c.overlap_rate + a * a * c.overlap_m - coupling.e_acc0(r);
   }
   const Eigen::VectorXd lambda = coupling.A.partialPivLu().solve(b);
   for (Eigen::Index r = 0; r < R; ++r) {
@@ -129,19 +127,17 @@ void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d
 
 Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y) const {
   if (rigid_wheels_.empty()) return {};
-  cache_valid_ = false;
   ensure(t, y);
   RigidCoupling coupling;
   rigid_coupling(t, y.head(n_), y.segment(n_, n_), coupling);
   const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
-  Eigen::VectorXd e_rate(R);
+  Eigen::VectorXd overlap_rate(R);  // δ̇ = −ė, from contact_forces
   for (Eigen::Index r = 0; r < R; ++r) {
     const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
-    const WheelContact& c = vehicles_[k]->contact[i];
-    e_rate(r) = c.vy - c.w_rate - c.vx * c.slope;
+    overlap_rate(r) = vehicles_[k]->contact[i].overlap_rate;
   }
-  // Impulses P (N s) with A P = −ė: the velocity jumps are the unit-force responses times P.
-  Eigen::VectorXd impulse = coupling.A.partialPivLu().solve(-e_rate);
+  // Impulses P (N s) with A P = −ė = δ̇: the velocity jumps are the unit-force responses times P.
+  Eigen::VectorXd impulse = coupling.A.partialPivLu().solve(overlap_rate);
   if (n_ > 0) y.segment(n_, n_) += coupling.beam * impulse;
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     const Vehicle& v = *vehicles_[k];

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -50,6 +52,25 @@ inline double json_number(const std::string& json, const std::string& key, std::
     if (end != start) return v;
   }
   return std::nan("");
+}
+
+/// history.csv as columns by name.
+inline std::map<std::string, std::vector<double>> read_history(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
+      columns[names[i]].push_back(std::strtod(cell.c_str(), nullptr));
+    }
+  }
+  return columns;
 }
 
 inline std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "/cases/" + name; }

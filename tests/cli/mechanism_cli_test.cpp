@@ -14,62 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "cli_fixtures.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
+using namespace vbi::testing::cli;
+
+fs::path fresh_dir(const char* name) { return fresh("vbi_mechanism_cli_test_", name); }
 
 constexpr double g0 = 9.80665;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun run(const std::string& args) {
-  const std::string command = std::string(VBI_CLI) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "/cases/" + name; }
-
-fs::path fresh_dir(const char* name) {
-  const fs::path dir = fs::temp_directory_path() / ("vbi_mechanism_cli_test_" + std::string(name));
-  fs::remove_all(dir);
-  return dir;
-}
-
-// history.csv as columns by name.
-std::map<std::string, std::vector<double>> read_history(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream header(line);
-  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
-  std::map<std::string, std::vector<double>> columns;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
-      columns[names[i]].push_back(std::strtod(cell.c_str(), nullptr));
-    }
-  }
-  return columns;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The number after the first "key": at or after `from` (summary.json keys are unique per block).
 double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
@@ -111,7 +65,7 @@ double complete_elliptic_k(double k) {
 // period T = 4 K(sin(theta0/2)) / omega0.
 TEST(MechanismCli, PendulumPeriodFromHistoryZeroCrossingsMatchesCompleteEllipticIntegral) {
   const fs::path dir = fresh_dir("pendulum");
-  const CliRun r = run("run " + case_path("pendulum.toml") + " -o " + dir.string());
+  const Result r = run_vbi("run " + case_path("pendulum.toml") + " -o " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto h = read_history(dir / "history.csv");
   ASSERT_TRUE(h.count("theta_rad")) << "columns are named <probe>_<unit>";
@@ -155,7 +109,7 @@ TEST(MechanismCli, PendulumPeriodFromHistoryZeroCrossingsMatchesCompleteElliptic
     ASSERT_NEAR(h.at("tip_ay_m_per_s2")[i], L * (std::sin(th) * a + std::cos(th) * w * w), 1e-9);
   }
 
-  const std::string summary = read_text(dir / "summary.json");
+  const std::string summary = read(dir / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
   // phi independent, x and y dependent: their block of Phi_q is the identity, never singular.
   EXPECT_NE(summary.find("\"initial_independent\": [\"rod.phi\"]"), std::string::npos) << summary;
@@ -168,7 +122,7 @@ TEST(MechanismCli, PendulumPeriodFromHistoryZeroCrossingsMatchesCompleteElliptic
 // the slider position independent, which is singular at the outer dead centre (q = 0).
 TEST(MechanismCli, SliderCrankMatchesIdaReferenceAndRepartitionsBeforeTheDeadCentre) {
   const fs::path dir = fresh_dir("slider_crank");
-  const CliRun r = run("run " + case_path("slider_crank.toml") + " -o " + dir.string());
+  const Result r = run_vbi("run " + case_path("slider_crank.toml") + " -o " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto h = read_history(dir / "history.csv");
   // idaSlCrank_dns.out: (t, q, x, p), printed to 5 significant digits from a run at rtol = atol =
@@ -183,7 +137,7 @@ TEST(MechanismCli, SliderCrankMatchesIdaReferenceAndRepartitionsBeforeTheDeadCen
     EXPECT_NEAR(at_time(h, "rod_angle_rad", t), p, 1e-4) << "t = " << t;
   }
 
-  const std::string summary = read_text(dir / "summary.json");
+  const std::string summary = read(dir / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
   // Every output sample solves Phi = 0 to the Newton tolerance of the dependent-coordinate solve.
   const double newton_tolerance = json_number(summary, "newton_tolerance");
@@ -206,8 +160,8 @@ TEST(MechanismCli, SliderCrankMatchesIdaReferenceAndRepartitionsBeforeTheDeadCen
 TEST(MechanismCli, SliderCrankGglCrossCheckInIdaAgreesWithCoordinatePartitioning) {
   const fs::path dir = fresh_dir("slider_crank_ggl");
   const fs::path reference_dir = fresh_dir("slider_crank_reference");
-  ASSERT_EQ(run("run " + case_path("slider_crank.toml") + " -q -o " + reference_dir.string()).exit_code, 0);
-  const CliRun r = run("run " + case_path("slider_crank.toml") + " -q -o " + dir.string() +
+  ASSERT_EQ(run_vbi("run " + case_path("slider_crank.toml") + " -q -o " + reference_dir.string()).exit_code, 0);
+  const Result r = run_vbi("run " + case_path("slider_crank.toml") + " -q -o " + dir.string() +
                        " --set mechanism.solver.method=ggl --set mechanism.solver.independent=[]");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet
@@ -220,14 +174,14 @@ TEST(MechanismCli, SliderCrankGglCrossCheckInIdaAgreesWithCoordinatePartitioning
       ASSERT_NEAR(a.at(column)[i], b.at(column)[i], 1e-7) << column << " at t = " << a.at("t_s")[i];
     }
   }
-  const std::string summary = read_text(dir / "summary.json");
+  const std::string summary = read(dir / "summary.json");
   EXPECT_NE(summary.find("\"method\": \"ggl\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"partition\": null"), std::string::npos) << summary;
 }
 
 TEST(MechanismCli, BadMechanismInputExitsOneAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
-  const CliRun r = run("run " + case_path("pendulum.toml") + " --set mechanism.bodies[0].mass=0 -o " + dir.string());
+  const Result r = run_vbi("run " + case_path("pendulum.toml") + " --set mechanism.bodies[0].mass=0 -o " + dir.string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.output, "error: --set mechanism.bodies[0].mass=0: mechanism.bodies[0].mass = 0: must be > 0 (in kg)\n");
   EXPECT_FALSE(fs::exists(dir));
@@ -239,12 +193,12 @@ TEST(MechanismCli, BadMechanismInputExitsOneAndWritesNothing) {
 // up to the failure is kept.
 TEST(MechanismCli, NewtonFailureExitsThreeAndTheSummarySaysWhy) {
   const fs::path dir = fresh_dir("newton_failure");
-  const CliRun r = run("run " + case_path("slider_crank.toml") + " -q -o " + dir.string() +
+  const Result r = run_vbi("run " + case_path("slider_crank.toml") + " -q -o " + dir.string() +
                        " --set output.t_end=1 --set mechanism.solver.rtol=1e-6"
                        " --set mechanism.solver.newton_tolerance=1e-14 --set mechanism.solver.newton_max_iterations=1");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("Newton on Phi = 0 did not converge in 1 iterations"), std::string::npos) << r.output;
-  const std::string summary = read_text(dir / "summary.json");
+  const std::string summary = read(dir / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("did not converge"), std::string::npos) << summary;
   const auto h = read_history(dir / "history.csv");
@@ -254,20 +208,20 @@ TEST(MechanismCli, NewtonFailureExitsThreeAndTheSummarySaysWhy) {
 
 TEST(MechanismCli, ExistingResultsAreKeptWithoutForce) {
   const fs::path dir = fresh_dir("again");
-  ASSERT_EQ(run("run " + case_path("pendulum.toml") + " -q -o " + dir.string()).exit_code, 0);
-  const CliRun again = run("run " + case_path("pendulum.toml") + " -q -o " + dir.string());
+  ASSERT_EQ(run_vbi("run " + case_path("pendulum.toml") + " -q -o " + dir.string()).exit_code, 0);
+  const Result again = run_vbi("run " + case_path("pendulum.toml") + " -q -o " + dir.string());
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_NE(again.output.find("use --force"), std::string::npos) << again.output;
-  EXPECT_EQ(run("run " + case_path("pendulum.toml") + " -q --force -o " + dir.string()).exit_code, 0);
+  EXPECT_EQ(run_vbi("run " + case_path("pendulum.toml") + " -q --force -o " + dir.string()).exit_code, 0);
 }
 
 TEST(MechanismCli, CheckSummarisesTheMechanismAndBeamCommandsRefuseIt) {
-  const CliRun check = run("check " + case_path("slider_crank.toml"));
+  const Result check = run_vbi("check " + case_path("slider_crank.toml"));
   EXPECT_EQ(check.exit_code, 0) << check.output;
   EXPECT_NE(check.output.find("2 bodies, 3 joints (5 equations), 2 force elements, 1 degree of freedom"),
             std::string::npos)
       << check.output;
-  const CliRun modes = run("modes " + case_path("pendulum.toml") + " -o " + fresh_dir("modes").string());
+  const Result modes = run_vbi("modes " + case_path("pendulum.toml") + " -o " + fresh_dir("modes").string());
   EXPECT_EQ(modes.exit_code, 1);
   EXPECT_NE(modes.output.find("a [mechanism] case has no beam"), std::string::npos) << modes.output;
 }

@@ -22,25 +22,6 @@ std::vector<double> data_array(const std::string& vtu, const std::string& name) 
   return v;
 }
 
-// Row `k` of a history.csv as numbers, and the index of a column.
-std::vector<double> csv_row(const std::string& csv, std::size_t k) {
-  std::istringstream lines(csv);
-  std::string line;
-  for (std::size_t i = 0; i <= k + 1; ++i) std::getline(lines, line);
-  std::vector<double> v;
-  std::istringstream fields(line);
-  for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
-  return v;
-}
-std::size_t csv_column(const std::string& csv, const std::string& name) {
-  std::istringstream header(csv.substr(0, csv.find('\n')));
-  std::size_t i = 0;
-  for (std::string f; std::getline(header, f, ','); ++i) {
-    if (f == name) return i;
-  }
-  return i;
-}
-
 std::string fmt_frame(const char* what, std::size_t k) {
   char name[64];
   std::snprintf(name, sizeof name, "%s_%06zu.vtu", what, k);
@@ -58,16 +39,17 @@ TEST(VtkOutput, BeamFramesCarryTheDeflectionOfTheHistoryAtEachTime) {
   std::size_t frames = 0;
   for (auto at = pvd.find("<DataSet"); at != std::string::npos; at = pvd.find("<DataSet", at + 1)) ++frames;
   EXPECT_EQ(frames, 2U * 41U);  // per history row: the beam and the moving force
-  const std::string history = read(dir / "history.csv");
-  const std::size_t mid = csv_column(history, "midspan_m");
+  const auto history = read_history(dir / "history.csv");
+  const std::vector<double>& mid = history.at("midspan_m");
   for (const std::size_t k : {0, 10, 20, 33}) {
     const std::string vtu = read(dir / "vtk" / fmt_frame("beam", k));
     const std::vector<double> points = data_array(vtu, "Points"), w = data_array(vtu, "deflection");
     ASSERT_EQ(points.size(), 15U) << vtu;  // 5 nodes × (x, y, z)
     ASSERT_EQ(w.size(), 5U);
     EXPECT_DOUBLE_EQ(points[6], 0.3125);
-    const double expected = csv_row(history, k)[mid];
-    EXPECT_NEAR(w[2], expected, 1e-11 * 4.32e-6 + 1e-12 * std::abs(expected)) << "frame " << k;
+    const double expected = mid.at(k);
+    // history.csv keeps 12 significant digits; the static deflection is 4.32e-6 m.
+    EXPECT_NEAR(w[2], expected, 1e-12 * std::abs(expected) + 1e-17) << "frame " << k;
   }
 }
 
@@ -76,14 +58,13 @@ TEST(VtkOutput, VehicleFramesPlaceTheSprungBodyAtTheBounceOfTheHistory) {
   const Result r = run_vbi("run -q --vtk " + case_path("bridge_3span_vehicle.toml") + " --set output.samples=20 -o " +
                            dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string history = read(dir / "history.csv");
-  const std::size_t bounce = csv_column(history, "bounce_m");
+  const std::vector<double> bounce = read_history(dir / "history.csv").at("bounce_m");
   for (const std::size_t k : {0, 7, 15}) {
     const std::string vtu = read(dir / "vtk" / fmt_frame("bodies", k));
     const std::vector<double> points = data_array(vtu, "Points"), radius = data_array(vtu, "radius");
     // 3 bodies (sprung, front, rear) as vertices, then 2 springs and 2 links as lines.
     ASSERT_EQ(points.size(), 3U * (3 + 2 * 4)) << vtu;
-    EXPECT_NEAR(points[1], csv_row(history, k)[bounce], 1e-11);  // history rounds to 12 digits
+    EXPECT_NEAR(points[1], bounce.at(k), 1e-11);  // history rounds to 12 digits
     EXPECT_EQ(radius[0], 0.0);
     EXPECT_EQ(radius[1], 0.1);
     EXPECT_EQ(radius[2], 0.1);

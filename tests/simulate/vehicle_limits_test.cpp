@@ -49,20 +49,26 @@ SimulationSpec hertz_mass(double alpha, double start) {
 
 // A vehicle whose body rides on its wheel through a revolute joint at the wheel centre: a rigid
 // suspension and one wheel, 349 kg in all, so it is the moving mass (its x is free, but with
-// vertical contact forces nothing pushes it along: it keeps its speed exactly).
+// vertical contact forces nothing pushes it along: it keeps its speed exactly). Placed and
+// moving like `mass`.
+VehicleSpec cart(const SimulationSpec& mass, ContactLaw law) {
+  VehicleSpec v;
+  v.name = "cart";
+  v.model.bodies = {mbd::Body{"body", 300.0, 2.0}, mbd::Body{"wheel", 49.0, 0.3}};
+  v.model.constraints.emplace_back(mbd::RevoluteJoint{"axle", 0, mbd::Vec2::Zero(), 1, mbd::Vec2::Zero()});
+  v.initial = mbd::zero_state(v.model);
+  const double start = mass.load.path.start_m;
+  mbd::set_body(v.initial, 0, mbd::Vec2(start, 0.1), 0.0);
+  mbd::set_body(v.initial, 1, mbd::Vec2(start, 0.1), 0.0);
+  v.speed_m_per_s = mass.load.path.speed_m_per_s;
+  v.wheels = {wheel_on(1, 0.1, law)};
+  return v;
+}
+
 TEST(VehicleLimits, RigidSuspensionOnOneWheelReproducesTheHertzMovingMass) {
   for (double alpha : {0.1, 0.5}) {
     const SimulationSpec mass = hertz_mass(alpha, -0.05);
-    VehicleSpec v;
-    v.name = "cart";
-    v.model.bodies = {mbd::Body{"body", 300.0, 2.0}, mbd::Body{"wheel", 49.0, 0.3}};
-    v.model.constraints.emplace_back(mbd::RevoluteJoint{"axle", 0, mbd::Vec2::Zero(), 1, mbd::Vec2::Zero()});
-    v.initial = mbd::zero_state(v.model);
-    mbd::set_body(v.initial, 0, mbd::Vec2(-0.05, 0.1), 0.0);
-    mbd::set_body(v.initial, 1, mbd::Vec2(-0.05, 0.1), 0.0);
-    v.speed_m_per_s = mass.load.path.speed_m_per_s;
-    v.wheels = {wheel_on(1, 0.1)};
-    VehicleSimulationSpec spec = testing::vehicle_run(mass.beam, {v}, mass.t_end_s);
+    VehicleSimulationSpec spec = testing::vehicle_run(mass.beam, {cart(mass, ContactLaw::Hertz)}, mass.t_end_s);
     spec.integrator = mass.integrator;
     spec.output_interval_s = mass.output_interval_s;
     spec.probes = {testing::beam_probe("midspan", testing::L / 2),
@@ -100,16 +106,7 @@ TEST(VehicleLimits, CartOnARigidWheelReproducesTheMovingMassInContinuousContact)
     mass.load.kind = MovingSystemKind::MassContinuous;
     mass.integrator.method = IntegrationMethod::Adams;
     mass.integrator.nonlinear = NonlinearSolverKind::FixedPoint;
-    VehicleSpec v;
-    v.name = "cart";
-    v.model.bodies = {mbd::Body{"body", 300.0, 2.0}, mbd::Body{"wheel", 49.0, 0.3}};
-    v.model.constraints.emplace_back(mbd::RevoluteJoint{"axle", 0, mbd::Vec2::Zero(), 1, mbd::Vec2::Zero()});
-    v.initial = mbd::zero_state(v.model);
-    mbd::set_body(v.initial, 0, mbd::Vec2(-0.05, 0.1), 0.0);
-    mbd::set_body(v.initial, 1, mbd::Vec2(-0.05, 0.1), 0.0);
-    v.speed_m_per_s = mass.load.path.speed_m_per_s;
-    v.wheels = {wheel_on(1, 0.1, ContactLaw::Rigid)};
-    VehicleSimulationSpec spec = testing::vehicle_run(mass.beam, {v}, mass.t_end_s);
+    VehicleSimulationSpec spec = testing::vehicle_run(mass.beam, {cart(mass, ContactLaw::Rigid)}, mass.t_end_s);
     spec.integrator = mass.integrator;
     spec.output_interval_s = mass.output_interval_s;
     spec.probes = {testing::beam_probe("midspan", testing::L / 2),
