@@ -215,13 +215,6 @@ PointSprings read_springs(TableReader& t) {
   return p;
 }
 
-const std::vector<std::string> support_names{"free", "pinned", "roller", "clamped", "elastic"};
-
-SupportKind support_kind(const std::string& name) {
-  const auto it = std::find(support_names.begin(), support_names.end(), name);
-  return static_cast<SupportKind>(it - support_names.begin());
-}
-
 void read_supports(TableReader& beam, BeamDescription& d) {
   const toml::node* n = beam.node("supports");
   if (n == nullptr) beam.fail_here(": missing required key 'supports' (one per span end, e.g. [\"pinned\", \"roller\"])");
@@ -238,14 +231,13 @@ void read_supports(TableReader& beam, BeamDescription& d) {
     const std::string path = fmt::format("{}[{}]", beam.key_path("supports"), i);
     Support s;
     if (const auto* name = item.as_string()) {
-      if (std::find(support_names.begin(), support_names.end(), name->get()) == support_names.end()) {
-        beam.fail_node(item, path, "expected one of \"free\", \"pinned\", \"roller\", \"clamped\", \"elastic\"");
-      }
-      s.kind = support_kind(name->get());
+      const std::optional<SupportKind> kind = value_of(support_kind_names, name->get());
+      if (!kind) beam.fail_node(item, path, "expected one of \"free\", \"pinned\", \"roller\", \"clamped\", \"elastic\"");
+      s.kind = *kind;
       if (s.kind == SupportKind::Elastic) beam.fail_node(item, path, "an elastic support needs springs: {type = \"elastic\", kv = ...}");
     } else if (const auto* table = item.as_table()) {
       TableReader t(*table, path, SourceLocation{});
-      s.kind = support_kind(t.choice_or("type", support_names, "pinned"));
+      s.kind = t.enum_or("type", support_kind_names, SupportKind::Pinned);
       s.springs = read_springs(t);
       t.finish();
     } else {
@@ -268,9 +260,7 @@ void read_beam(TableReader& beam, BeamDescription& d, BeamReduction& reduction) 
   const long long elements = beam.integer_or("elements_per_span", 4, 1, std::numeric_limits<long long>::max());
   if (elements > 100000) beam.fail("elements_per_span", fmt::format("{} elements a span: at most 100000", elements));
   d.elements_per_span = static_cast<int>(elements);
-  d.mass_matrix = beam.choice_or("mass_matrix", {"consistent", "lumped"}, "consistent") == "lumped"
-                      ? MassMatrixKind::Lumped
-                      : MassMatrixKind::Consistent;
+  d.mass_matrix = beam.enum_or("mass_matrix", mass_matrix_kind_names, MassMatrixKind::Consistent);
   PartialSection defaults;
   if (auto section = beam.table("section")) {
     defaults = read_partial_section(*section);
@@ -558,8 +548,7 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
 
 void read_integrator(TableReader& t, CaseSpec& spec, bool vehicles) {
   IntegratorOptions& o = spec.integrator;
-  const std::string method = t.choice_or("method", {"adams", "bdf", "exact"}, "adams");
-  o.method = method == "bdf" ? IntegrationMethod::Bdf : method == "exact" ? IntegrationMethod::Exact : IntegrationMethod::Adams;
+  o.method = t.enum_or("method", integration_method_names, IntegrationMethod::Adams);
   if (o.method == IntegrationMethod::Exact) {
     // The closed-form modal solution: linear beam, prescribed moving forces, nothing to step.
     if (vehicles) t.fail("method", "\"exact\" is for moving forces; vehicles couple to the beam: use \"adams\" or \"bdf\"");
@@ -570,24 +559,22 @@ void read_integrator(TableReader& t, CaseSpec& spec, bool vehicles) {
       if (t.has(key)) t.fail(key, "not used by method = \"exact\" (it does not step in time)");
     }
   }
-  const std::string nonlinear =
-      t.choice_or("nonlinear", {"fixed_point", "newton"}, method == "bdf" ? "newton" : "fixed_point");
-  o.nonlinear = nonlinear == "newton" ? NonlinearSolverKind::Newton : NonlinearSolverKind::FixedPoint;
-  const std::string linear = t.choice_or("linear", {"structured", "dense", "klu"}, "structured");
-  o.linear = linear == "dense" ? LinearSolverKind::DenseDifferenceQuotient
-             : linear == "klu" ? LinearSolverKind::SparseKlu
-                               : LinearSolverKind::SystemProvided;
+  o.nonlinear = t.enum_or("nonlinear", nonlinear_solver_names,
+                          o.method == IntegrationMethod::Bdf ? NonlinearSolverKind::Newton : NonlinearSolverKind::FixedPoint);
+  o.linear = t.enum_or("linear", linear_solver_names, LinearSolverKind::SystemProvided);
   if (o.method == IntegrationMethod::Bdf && o.nonlinear == NonlinearSolverKind::FixedPoint) {
     t.fail("nonlinear", "BDF is for stiff problems and needs \"newton\"");
   }
   if (t.has("linear") && o.nonlinear != NonlinearSolverKind::Newton) t.fail("linear", "only used with nonlinear = \"newton\"");
-  o.rtol = t.quantity_or("rtol", dim::dimensionless, 1e-8, Range{0.0, 1.0, false, false});
-  o.atol = t.quantity_or("atol", dim::dimensionless, 1e-8, Range{0.0, 1.0, false, false});
-  o.max_step = t.quantity_or("max_step", dim::time, 0.0, Range::positive());
-  o.initial_step = t.quantity_or("initial_step", dim::time, 0.0, Range::positive());
-  o.max_order = static_cast<int>(t.integer_or("max_order", 0, 1, o.method == IntegrationMethod::Adams ? 12 : 5));
-  o.anderson_depth = static_cast<int>(t.integer_or("anderson_depth", 0, 0, 10));
-  o.max_steps = t.integer_or("max_steps", 100000000, 1, std::numeric_limits<long long>::max());
+  const IntegratorOptions defaults;
+  o.rtol = t.quantity_or("rtol", dim::dimensionless, defaults.rtol, Range{0.0, 1.0, false, false});
+  o.atol = t.quantity_or("atol", dim::dimensionless, defaults.atol, Range{0.0, 1.0, false, false});
+  o.max_step = t.quantity_or("max_step", dim::time, defaults.max_step, Range::positive());
+  o.initial_step = t.quantity_or("initial_step", dim::time, defaults.initial_step, Range::positive());
+  o.max_order =
+      static_cast<int>(t.integer_or("max_order", defaults.max_order, 1, o.method == IntegrationMethod::Adams ? 12 : 5));
+  o.anderson_depth = static_cast<int>(t.integer_or("anderson_depth", defaults.anderson_depth, 0, 10));
+  o.max_steps = t.integer_or("max_steps", defaults.max_steps, 1, std::numeric_limits<long long>::max());
   spec.restart_at_nodes = t.boolean_or("restart_at_nodes", true);
   t.finish();
 }
@@ -603,9 +590,6 @@ void read_output(TableReader& t, OutputSpec& out) {
   t.finish();
 }
 
-const std::vector<std::string> probe_quantities{"deflection", "velocity", "acceleration", "longitudinal",
-                                                "rotation", "contact_force", "mass_displacement"};
-
 std::vector<Probe> read_probes(std::vector<TableReader> tables, const CaseSpec& spec, double total) {
   std::vector<Probe> probes;
   for (auto& t : tables) {
@@ -620,9 +604,7 @@ std::vector<Probe> read_probes(std::vector<TableReader> tables, const CaseSpec& 
     for (const auto& other : probes) {
       if (other.name == p.name) t.fail("name", "another probe already has this name");
     }
-    const std::string q = t.choice_or("quantity", probe_quantities, "deflection");
-    p.quantity = static_cast<ProbeQuantity>(std::find(probe_quantities.begin(), probe_quantities.end(), q) -
-                                            probe_quantities.begin());
+    p.quantity = t.enum_or("quantity", probe_quantity_names, ProbeQuantity::Deflection);
     const bool on_mass = p.quantity == ProbeQuantity::ContactForce || p.quantity == ProbeQuantity::MassDisplacement;
     if (on_mass) {
       if (!spec.load || spec.load->kind == MovingSystemKind::Forces) {
@@ -670,10 +652,7 @@ CaseSpec read_case(const toml::table& root, const SourceLocation& file) {
   if (auto s = top.table("static")) spec.static_loads = read_static(*s, total);
   if (auto m = top.table("modes")) {
     spec.modes.count = static_cast<int>(m->integer_or("count", 10, 1, 10000));
-    const std::string method = m->choice_or("method", {"auto", "dense", "subspace"}, "auto");
-    spec.modes.method = method == "dense"      ? ModeMethod::Dense
-                        : method == "subspace" ? ModeMethod::SubspaceIteration
-                                               : ModeMethod::Automatic;
+    spec.modes.method = m->enum_or("method", mode_method_names, ModeMethod::Automatic);
     m->finish();
   }
   if (auto l = top.table("load")) spec.load = read_load(*l);

@@ -21,11 +21,6 @@ constexpr units::Dimension angular_acceleration{0, 0, -2};  // rad/s^2
 const std::vector<std::string> joint_types{"revolute", "translational", "distance", "absolute", "driving"};
 const std::vector<std::string> force_types{"spring_damper", "rotational_spring_damper", "force", "torque"};
 const std::vector<std::string> coordinate_names{"x", "y", "phi"};
-const std::vector<std::string> quantity_names{"x",          "y",          "phi",
-                                              "vx",         "vy",         "omega",
-                                              "ax",         "ay",         "alpha",
-                                              "reaction_x", "reaction_y", "reaction_moment",
-                                              "constraint_residual"};
 
 bool is_identifier(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
@@ -375,15 +370,20 @@ void read_forces(TableReader& t, MultibodyTables& out) {
 
 MechanismSolverOptions read_mechanism_solver(TableReader& t, const MultibodyTables& m) {
   MechanismSolverOptions o;
-  const std::string method = t.choice_or("method", {"partitioned", "ggl"}, "partitioned");
-  o.method = method == "ggl" ? MechanismMethod::Ggl : MechanismMethod::Partitioned;
-  const double rtol = t.quantity_or("rtol", dim::dimensionless, 1e-8, Range{0.0, 1.0, false, false});
-  const double atol = t.quantity_or("atol", dim::dimensionless, 1e-10, Range{0.0, 1.0, false, false});
-  const double max_step = t.quantity_or("max_step", dim::time, 0.0, Range::positive());
-  const double initial_step = t.quantity_or("initial_step", dim::time, 0.0, Range::positive());
+  o.method = t.enum_or("method", mechanism_method_names, MechanismMethod::Partitioned);
+  // The defaults of mbd::SimulationOptions, part by part (the partitioned and GGL ones agree: tested).
+  const vbi::IntegratorOptions integrator_defaults = mbd::default_mechanism_integrator();
+  const mbd::NewtonOptions newton_defaults;
+  const mbd::RepartitionPolicy repartition_defaults;
+  const double rtol = t.quantity_or("rtol", dim::dimensionless, integrator_defaults.rtol, Range{0.0, 1.0, false, false});
+  const double atol = t.quantity_or("atol", dim::dimensionless, integrator_defaults.atol, Range{0.0, 1.0, false, false});
+  const double max_step = t.quantity_or("max_step", dim::time, integrator_defaults.max_step, Range::positive());
+  const double initial_step =
+      t.quantity_or("initial_step", dim::time, integrator_defaults.initial_step, Range::positive());
   mbd::NewtonOptions newton;
-  newton.tolerance = t.quantity_or("newton_tolerance", dim::length, 1e-10, Range::positive());
-  newton.max_iterations = static_cast<int>(t.integer_or("newton_max_iterations", 25, 1, 1000));
+  newton.tolerance = t.quantity_or("newton_tolerance", dim::length, newton_defaults.tolerance, Range::positive());
+  newton.max_iterations =
+      static_cast<int>(t.integer_or("newton_max_iterations", newton_defaults.max_iterations, 1, 1000));
 
   auto only_for = [&t](const char* key, const char* which) {
     if (t.has(key)) t.fail(key, fmt::format("only used with method = \"{}\"", which));
@@ -396,10 +396,11 @@ MechanismSolverOptions read_mechanism_solver(TableReader& t, const MultibodyTabl
     p.integrator.max_step = max_step;
     p.integrator.initial_step = initial_step;
     p.newton = newton;
-    p.repartition.min_relative_pivot_ratio =
-        t.quantity_or("repartition_pivot_ratio", dim::dimensionless, 0.1, Range{0.0, 1.0, true, false});
-    p.repartition.max_newton_iterations =
-        static_cast<int>(t.integer_or("repartition_newton_iterations", 5, 1, 1000));
+    p.repartition.min_relative_pivot_ratio = t.quantity_or("repartition_pivot_ratio", dim::dimensionless,
+                                                           repartition_defaults.min_relative_pivot_ratio,
+                                                           Range{0.0, 1.0, true, false});
+    p.repartition.max_newton_iterations = static_cast<int>(
+        t.integer_or("repartition_newton_iterations", repartition_defaults.max_newton_iterations, 1, 1000));
     const toml::node* n = t.node("independent");  // [] (or absent): full pivoting chooses
     if (n != nullptr && !(n->as_array() && n->as_array()->empty())) {
       const auto* list = n->as_array();
@@ -438,7 +439,7 @@ MechanismSolverOptions read_mechanism_solver(TableReader& t, const MultibodyTabl
     g.integrator.max_step = max_step;
     g.integrator.initial_step = initial_step;
     g.projection = newton;
-    g.algebraic_atol = t.quantity_or("algebraic_atol", dim::dimensionless, 1e-4, Range::positive());
+    g.algebraic_atol = t.quantity_or("algebraic_atol", dim::dimensionless, mbd::GglOptions{}.algebraic_atol, Range::positive());
   }
   t.finish();
   return o;
@@ -454,8 +455,7 @@ std::vector<MechanismProbe> read_multibody_probes(std::vector<TableReader> table
     for (const auto& other : probes) {
       if (other.name == p.name) t.fail("name", "another probe already has this name");
     }
-    const std::string q = required_choice(t, "quantity", quantity_names);
-    p.quantity = static_cast<Q>(std::find(quantity_names.begin(), quantity_names.end(), q) - quantity_names.begin());
+    p.quantity = *value_of(mechanism_quantity_names, required_choice(t, "quantity", names_of(mechanism_quantity_names)));
     switch (p.quantity) {
       case Q::X: case Q::Y: case Q::Vx: case Q::Vy: case Q::Ax: case Q::Ay:
         p.body = m.names.body(t, "body", false);

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "vbi/case/case_error.hpp"
+#include "vbi/enum_names.hpp"
 #include "vbi/units/quantity.hpp"
 
 namespace vbi::detail {
@@ -58,6 +59,11 @@ class TableReader {
   /// One of `choices`; the error lists them.
   [[nodiscard]] std::string choice_or(std::string_view key, const std::vector<std::string>& choices,
                                       std::string fallback);
+  /// One of an enum's names (its table in vbi/enum_names.hpp); the error lists them.
+  template <class E, std::size_t N>
+  [[nodiscard]] E enum_or(std::string_view key, const EnumNames<E, N>& names, E fallback) {
+    return *value_of(names, choice_or(key, names_of(names), std::string(name_of(names, fallback))));
+  }
   [[nodiscard]] std::optional<TableReader> table(std::string_view key);
   [[nodiscard]] std::vector<TableReader> tables(std::string_view key);
   /// The raw node (or nullptr); marks the key used.

@@ -22,14 +22,11 @@ namespace dim = units::dim;
 // Table 2 of the paper: steel wheel on a steel beam (the moving mass uses the same defaults).
 constexpr double table2_E_wheel = 206.0e9, table2_nu_wheel = 0.29, table2_E_beam = 205.6e9, table2_nu_beam = 0.30;
 
-const std::vector<std::string> beam_quantities{"deflection", "velocity", "acceleration", "longitudinal", "rotation"};
-const std::vector<std::string> wheel_quantities{"contact_force", "friction_force", "slip_velocity", "overlap",
-                                                "contact_x"};
-// The multibody probe quantities, by their case-file names (MechanismQuantity order).
-std::vector<std::string> body_quantities() {
+// The beam's probe quantities (the others in probe_quantity_names belong to a moving mass).
+std::vector<std::string> beam_quantities() {
   std::vector<std::string> names;
-  for (int q = 0; q <= static_cast<int>(MechanismQuantity::ConstraintResidual); ++q) {
-    names.emplace_back(to_string(static_cast<MechanismQuantity>(q)));
+  for (const auto& e : probe_quantity_names) {
+    if (e.value != ProbeQuantity::ContactForce && e.value != ProbeQuantity::MassDisplacement) names.emplace_back(e.name);
   }
   return names;
 }
@@ -51,8 +48,7 @@ WheelSpec read_wheel(TableReader& w, const MultibodyTables& m) {
   s.body = m.names.body(w, "body", false);
   s.name = name_of(w, m.names.bodies()[static_cast<std::size_t>(s.body)], "wheel");
   s.radius_m = w.quantity("radius", dim::length, Range::positive());
-  const std::string law = w.choice_or("contact", {"hertz", "linear", "rigid"}, "hertz");
-  s.law = law == "linear" ? ContactLaw::Linear : law == "rigid" ? ContactLaw::Rigid : ContactLaw::Hertz;
+  s.law = w.enum_or("contact", contact_law_names, ContactLaw::Hertz);
   if (s.law == ContactLaw::Rigid) {
     for (const char* key : {"stiffness", "damping", "E_wheel", "E_beam", "poisson_wheel", "poisson_beam"}) {
       if (w.has(key)) w.fail(key, "not for contact = \"rigid\" (the wheel stays on the surface)");
@@ -77,14 +73,11 @@ WheelSpec read_wheel(TableReader& w, const MultibodyTables& m) {
     }
   }
   s.damping_N_s_per_m = w.quantity_or("damping", dim::damping, 0.0, Range::non_negative());
-  const std::string braking = w.choice_or("braking", {"free", "locked", "torque"}, "free");
-  if (s.law == ContactLaw::Rigid && braking != "free") {
+  s.traction = w.enum_or("braking", wheel_traction_names, WheelTraction::FreeRolling);
+  if (s.law == ContactLaw::Rigid && s.traction != WheelTraction::FreeRolling) {
     w.fail("braking", "rigid contact is for free-rolling wheels (braking and drive torques need \"hertz\" or "
                       "\"linear\" contact)");
   }
-  s.traction = braking == "locked"   ? WheelTraction::Locked
-               : braking == "torque" ? WheelTraction::Torque
-                                     : WheelTraction::FreeRolling;
   if (s.traction == WheelTraction::FreeRolling) {
     for (const char* key : {"friction", "slip_velocity", "mount", "torque"}) {
       if (w.has(key)) w.fail(key, "only for braking = \"locked\" or \"torque\" (a free wheel has no tangential force)");
@@ -196,23 +189,23 @@ VehicleCase read_vehicle_case(TableReader& top, const SourceLocation& file, doub
     out.vehicles.push_back(std::move(v));
   }
 
-  std::vector<std::string> all_quantities = beam_quantities;
-  all_quantities.insert(all_quantities.end(), wheel_quantities.begin(), wheel_quantities.end());
-  const std::vector<std::string> bodies = body_quantities();
-  all_quantities.insert(all_quantities.end(), bodies.begin(), bodies.end());
+  const std::vector<std::string> beam = beam_quantities();
+  std::vector<std::string> all_quantities = beam;
+  for (const auto& names : {names_of(wheel_quantity_names), names_of(mechanism_quantity_names)}) {
+    all_quantities.insert(all_quantities.end(), names.begin(), names.end());
+  }
   std::vector<std::string> names;
   for (TableReader& t : top.tables("probes")) {
     const std::string quantity = t.choice_or("quantity", all_quantities, "deflection");
     VehicleProbe p;
-    if (std::find(beam_quantities.begin(), beam_quantities.end(), quantity) != beam_quantities.end()) {
+    if (std::find(beam.begin(), beam.end(), quantity) != beam.end()) {
       p.kind = VehicleProbeKind::Beam;
       p.beam = beam_probes({t}).front();
     } else {
       p.vehicle = find_named(t, "vehicle", vehicle_names, "vehicle", std::size_t{0});
-      const auto w = std::find(wheel_quantities.begin(), wheel_quantities.end(), quantity);
-      if (w != wheel_quantities.end()) {
+      if (const auto w = value_of(wheel_quantity_names, quantity)) {
         p.kind = VehicleProbeKind::Wheel;
-        p.wheel_quantity = static_cast<WheelQuantity>(w - wheel_quantities.begin());
+        p.wheel_quantity = *w;
         const toml::node* n = t.node("name");
         if (n == nullptr || !n->is_string()) t.fail_here(": every probe needs a 'name' (a string)");
         p.beam.name = n->as_string()->get();

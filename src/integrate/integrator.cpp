@@ -47,14 +47,7 @@ IntegrationError::IntegrationError(std::string call, int flag, double t, double 
       t_(t),
       h_(h) {}
 
-const char* to_string(IntegrationMethod method) {
-  switch (method) {
-    case IntegrationMethod::Adams: return "adams";
-    case IntegrationMethod::Bdf: return "bdf";
-    case IntegrationMethod::Exact: return "exact";
-  }
-  return "?";
-}
+const char* to_string(IntegrationMethod method) { return name_of(integration_method_names, method).data(); }
 
 namespace {
 

@@ -5,24 +5,7 @@
 
 namespace vbi {
 
-const char* to_string(MechanismQuantity q) {
-  switch (q) {
-    case MechanismQuantity::X: return "x";
-    case MechanismQuantity::Y: return "y";
-    case MechanismQuantity::Phi: return "phi";
-    case MechanismQuantity::Vx: return "vx";
-    case MechanismQuantity::Vy: return "vy";
-    case MechanismQuantity::Omega: return "omega";
-    case MechanismQuantity::Ax: return "ax";
-    case MechanismQuantity::Ay: return "ay";
-    case MechanismQuantity::Alpha: return "alpha";
-    case MechanismQuantity::ReactionX: return "reaction_x";
-    case MechanismQuantity::ReactionY: return "reaction_y";
-    case MechanismQuantity::ReactionMoment: return "reaction_moment";
-    case MechanismQuantity::ConstraintResidual: return "constraint_residual";
-  }
-  return "?";
-}
+const char* to_string(MechanismQuantity q) { return name_of(mechanism_quantity_names, q).data(); }
 
 const char* unit_of(MechanismQuantity q) {
   switch (q) {

@@ -496,6 +496,18 @@ class ExactRun {
   RunSummary run();
 
  private:
+  // A segment whose range could change an extreme: its start state and the probes' ranges.
+  struct Candidate {
+    double t0, h;
+    Eigen::VectorXcd z;
+    std::vector<std::pair<double, double>> ranges;
+  };
+  void begin_history();
+  // Pass 1: the state segment by segment, the history, and the candidates; returns t reached.
+  double propagate(RunSummary& summary, std::vector<Candidate>& candidates);
+  // Pass 2: extremes located on the candidates whose range still can change one.
+  void locate_extremes(const std::vector<Candidate>& candidates, RunSummary& summary);
+  void summarize(RunSummary& summary);
   void build_load(double t0, double h);
   void build_segment(double h);
   void emit(double t, const std::vector<double>& values);
@@ -921,11 +933,21 @@ void ExactRun::advance_state(double h) {
 
 RunSummary ExactRun::run() {
   const auto wall_start = std::chrono::steady_clock::now();
-  auto next_report = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                      std::chrono::duration<double>(progress_.interval_s));
   RunSummary summary;
   summary.beam_coordinates = static_cast<int>(m_.phi.cols());
   summary.modal_frequencies_Hz = m_.f_Hz;
+  begin_history();
+  // Pass 1 bounds every segment by its range (its samples); pass 2 locates extremes only where
+  // a range could still change one.
+  std::vector<Candidate> candidates;
+  summary.t_reached_s = propagate(summary, candidates);
+  if (summary.status == RunStatus::Ok) locate_extremes(candidates, summary);
+  summarize(summary);
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return summary;
+}
+
+void ExactRun::begin_history() {
   const std::size_t np = m_.probes.size();
   std::vector<std::string> columns{"t_s", "position_m"};
   for (std::size_t i = 0; i < np; ++i) {
@@ -941,20 +963,18 @@ RunSummary ExactRun::run() {
     snapshot(0.0, 0.0, Eigen::VectorXcd::Ones(m_.lambda.size()));
   }
   for (auto& tr : trackers_) tr.offer(0.0, 0.0, loaded(0.0));
+}
 
-  // Pass 1: the state segment by segment, the history, and each segment's range per probe;
-  // the segments whose range could change an extreme keep their start state. Pass 2 locates
-  // extremes on those whose range still can (the samples of pass 1 already bound them).
-  const std::vector<double> breaks = break_times();
-  struct Candidate {
-    double t0, h;
-    Eigen::VectorXcd z;
-    std::vector<std::pair<double, double>> ranges;
+double ExactRun::propagate(RunSummary& summary, std::vector<Candidate>& candidates) {
+  const auto report_after = [this] {
+    return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>(progress_.interval_s));
   };
-  std::vector<Candidate> candidates;
+  auto next_report = report_after();
+  const std::size_t np = m_.probes.size();
   std::vector<std::pair<double, double>> ranges(np);
   double t0 = 0.0;
-  for (const double t1 : breaks) {
+  for (const double t1 : break_times()) {
     if (stop_ != nullptr && stop_->load()) {
       summary.status = RunStatus::Interrupted;
       summary.message = fmt::format("interrupted at t = {:.9g} s", t0);
@@ -985,21 +1005,22 @@ RunSummary ExactRun::run() {
     t0 = t1;
     if (progress_.callback && std::chrono::steady_clock::now() >= next_report) {
       progress_.callback(t0, spec_.t_end_s);
-      next_report = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                           std::chrono::duration<double>(progress_.interval_s));
+      next_report = report_after();
     }
   }
-  const double t_reached = t0;
-  for (std::size_t c = 0; c < candidates.size() && summary.status == RunStatus::Ok; ++c) {
-    const Candidate& seg = candidates[c];
+  return t0;
+}
+
+void ExactRun::locate_extremes(const std::vector<Candidate>& candidates, RunSummary& summary) {
+  for (const Candidate& seg : candidates) {
     if (stop_ != nullptr && stop_->load()) {
       summary.status = RunStatus::Interrupted;
       summary.message = fmt::format("interrupted while locating extremes at t = {:.9g} s", seg.t0);
-      break;
+      return;
     }
     const bool in_window = loaded(seg.t0 + 0.5 * seg.h);
     bool built = false;
-    for (std::size_t k = 0; k < np; ++k) {
+    for (std::size_t k = 0; k < m_.probes.size(); ++k) {
       const auto [lo, hi] = seg.ranges[k];
       if (!trackers_[k].could_change(0.5 * (lo + hi), 0.5 * (hi - lo), in_window)) continue;
       if (!built) {
@@ -1011,13 +1032,15 @@ RunSummary ExactRun::run() {
       extremes(k, seg.t0, seg.h);
     }
   }
-  summary.t_reached_s = t_reached;
+}
+
+void ExactRun::summarize(RunSummary& summary) {
   summary.closed_form = true;
   summary.stats.steps = segments_;
   summary.stats.last_step = last_h_;
   summary.crossing_start_s = window_.first;
   summary.crossing_end_s = window_.second;
-  for (std::size_t i = 0; i < np; ++i) {
+  for (std::size_t i = 0; i < m_.probes.size(); ++i) {
     ProbeSummary p;
     p.probe = spec_.probes[i];
     p.quantity = to_string(p.probe.quantity);
@@ -1029,8 +1052,6 @@ RunSummary ExactRun::run() {
     }
     summary.probes.push_back(p);
   }
-  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return summary;
 }
 
 }  // namespace

@@ -11,24 +11,9 @@
 
 namespace vbi {
 
-const char* to_string(ContactEventKind kind) {
-  switch (kind) {
-    case ContactEventKind::LiftOff: return "lift_off";
-    case ContactEventKind::Separation: return "separation";
-    case ContactEventKind::Recontact: return "recontact";
-    case ContactEventKind::Stop: return "stop";
-  }
-  return "?";
-}
+const char* to_string(ContactEventKind kind) { return name_of(contact_event_kind_names, kind).data(); }
 
-const char* to_string(RunStatus s) {
-  switch (s) {
-    case RunStatus::Ok: return "ok";
-    case RunStatus::Failed: return "failed";
-    case RunStatus::Interrupted: return "interrupted";
-  }
-  return "?";
-}
+const char* to_string(RunStatus s) { return name_of(run_status_names, s).data(); }
 
 RunSummary run_coupled(CoupledSystem& system, const RunControl& control, HistorySink* history,
                        const std::atomic<bool>* stop, const RunProgress& progress) {

@@ -2,18 +2,7 @@
 
 namespace vbi {
 
-const char* to_string(ProbeQuantity q) {
-  switch (q) {
-    case ProbeQuantity::Deflection: return "deflection";
-    case ProbeQuantity::Velocity: return "velocity";
-    case ProbeQuantity::Acceleration: return "acceleration";
-    case ProbeQuantity::Longitudinal: return "longitudinal";
-    case ProbeQuantity::Rotation: return "rotation";
-    case ProbeQuantity::ContactForce: return "contact_force";
-    case ProbeQuantity::MassDisplacement: return "mass_displacement";
-  }
-  return "?";
-}
+const char* to_string(ProbeQuantity q) { return name_of(probe_quantity_names, q).data(); }
 
 const char* unit_of(ProbeQuantity q) {
   switch (q) {

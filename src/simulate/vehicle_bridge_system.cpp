@@ -22,16 +22,7 @@
 
 namespace vbi {
 
-const char* to_string(WheelQuantity q) {
-  switch (q) {
-    case WheelQuantity::ContactForce: return "contact_force";
-    case WheelQuantity::FrictionForce: return "friction_force";
-    case WheelQuantity::SlipVelocity: return "slip_velocity";
-    case WheelQuantity::Overlap: return "overlap";
-    case WheelQuantity::ContactX: return "contact_x";
-  }
-  return "?";
-}
+const char* to_string(WheelQuantity q) { return name_of(wheel_quantity_names, q).data(); }
 
 const char* unit_of(WheelQuantity q) {
   switch (q) {

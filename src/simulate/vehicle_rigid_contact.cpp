@@ -20,6 +20,10 @@ struct VehicleBridgeSystem::RigidCoupling {
   Eigen::VectorXd e_acc0;                 // ë_i with λ = 0 (Baumgarte terms excluded)
   std::vector<Eigen::MatrixXd> vehicle;   // per vehicle: Δq̈ per unit λ of each rigid wheel (columns: all R)
   Eigen::MatrixXd beam;                   // Δd̈ per unit λ_j
+  // The wheel centres' accelerations: ÿ_i, ẍ_i with λ = 0, and per unit λ_j (Y, X).
+  Eigen::VectorXd ydd0, xdd0;
+  Eigen::MatrixXd Y, X;
+  Eigen::VectorXd dd0;                    // d̈ with λ = 0
 };
 
 void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, const ConstVectorRef& dv,
@@ -31,8 +35,35 @@ void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, cons
   //   ë = ÿ − (N_w d̈ + 2 ẋ N_w' ḋ + ẋ² N_w'' d + ẍ N_w' d) − ẋ² r'' − ẍ r'  (the road's profile r).
   const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
   for (const auto& [k, i] : rigid_wheels_) vehicles_[k]->contact[i].normal_N = 0.0;
-  Eigen::VectorXd ydd0(R), xdd0(R), scratch;
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(R, R), X = Eigen::MatrixXd::Zero(R, R);
+  rigid_vehicle_response(t, out);
+  rigid_beam_response(d, dv, out);
+  out.A = out.Y;
+  out.e_acc0.resize(R);
+  for (Eigen::Index r = 0; r < R; ++r) {
+    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+    const Vehicle& v = *vehicles_[k];
+    const WheelContact& c = v.contact[i];
+    out.A.row(r) -= c.slope * out.X.row(r);
+    // z̈ along the road without the ẍ z' term (it is in X): ẅ + 2ẋ ẇ' + ẋ² (w'' + r'').
+    double surface = 0.0;
+    if (beam_ && c.on_beam) {
+      const BeamDynamics::Shape& s = shapes_[v.first_wheel + i];
+      for (Eigen::Index j = 0; j < R; ++j) out.A(r, j) -= s.w_of(out.beam.col(j));
+      surface = s.w_of(out.dd0) + 2.0 * c.vx * s.dot(s.dw, s.mdw, dv) + c.vx * c.vx * s.dot(s.ddw, s.mddw, d);
+    }
+    surface += c.vx * c.vx * c.profile_curvature;  // (0 on a smooth road)
+    out.e_acc0(r) = out.ydd0(r) - surface - out.xdd0(r) * c.slope;
+  }
+}
+
+// The vehicles through their augmented systems: a unit force on each rigid wheel of the same vehicle.
+void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) const {
+  const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
+  Eigen::VectorXd scratch;
+  out.ydd0.resize(R);
+  out.xdd0.resize(R);
+  out.Y = Eigen::MatrixXd::Zero(R, R);
+  out.X = Eigen::MatrixXd::Zero(R, R);
   out.vehicle.assign(vehicles_.size(), Eigen::MatrixXd());
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     Vehicle& v = *vehicles_[k];
@@ -50,8 +81,8 @@ void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, cons
     const Eigen::VectorXd base = v.dynamics->qdd();
     out.vehicle[k] = Eigen::MatrixXd::Zero(base.size(), R);
     for (const Eigen::Index r : mine) {
-      ydd0(r) = base[index_of(r, mbd::Coordinate::Y)];
-      xdd0(r) = base[index_of(r, mbd::Coordinate::X)];
+      out.ydd0(r) = base[index_of(r, mbd::Coordinate::Y)];
+      out.xdd0(r) = base[index_of(r, mbd::Coordinate::X)];
     }
     for (const Eigen::Index c : mine) {
       v.external[index_of(c, mbd::Coordinate::Y)] += 1.0;
@@ -59,13 +90,19 @@ void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, cons
       v.external[index_of(c, mbd::Coordinate::Y)] -= 1.0;
       out.vehicle[k].col(c) = v.dynamics->qdd() - base;
       for (const Eigen::Index r : mine) {
-        Y(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::Y), c);
-        X(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::X), c);
+        out.Y(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::Y), c);
+        out.X(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::X), c);
       }
     }
   }
-  // The beam: its acceleration without the rigid wheels' forces, and per unit force of each.
-  Eigen::VectorXd dd0 = Eigen::VectorXd::Zero(n_);
+}
+
+// The beam through M⁻¹: its acceleration without the rigid wheels' forces, and per unit force of each.
+void VehicleBridgeSystem::rigid_beam_response(const ConstVectorRef& d, const ConstVectorRef& dv,
+                                              RigidCoupling& out) const {
+  const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
+  Eigen::VectorXd& dd0 = out.dd0;
+  dd0 = Eigen::VectorXd::Zero(n_);
   out.beam = Eigen::MatrixXd::Zero(n_, R);
   if (beam_) {
     beam_->internal_force(d, dv, dd0);
@@ -87,23 +124,6 @@ void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, cons
       beam_->apply_inverse_mass(unit);
       out.beam.col(r) = unit;
     }
-  }
-  out.A = Y;
-  out.e_acc0.resize(R);
-  for (Eigen::Index r = 0; r < R; ++r) {
-    const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
-    const Vehicle& v = *vehicles_[k];
-    const WheelContact& c = v.contact[i];
-    out.A.row(r) -= c.slope * X.row(r);
-    // z̈ along the road without the ẍ z' term (it is in X): ẅ + 2ẋ ẇ' + ẋ² (w'' + r'').
-    double surface = 0.0;
-    if (beam_ && c.on_beam) {
-      const BeamDynamics::Shape& s = shapes_[v.first_wheel + i];
-      for (Eigen::Index j = 0; j < R; ++j) out.A(r, j) -= s.w_of(out.beam.col(j));
-      surface = s.w_of(dd0) + 2.0 * c.vx * s.dot(s.dw, s.mdw, dv) + c.vx * c.vx * s.dot(s.ddw, s.mddw, d);
-    }
-    surface += c.vx * c.vx * c.profile_curvature;  // (0 on a smooth road)
-    out.e_acc0(r) = ydd0(r) - surface - xdd0(r) * c.slope;
   }
 }
 

@@ -249,6 +249,16 @@ TEST(MultibodyCase, DrivingProfilesForceElementsAndSolverOptionsAreReadInSi) {
   EXPECT_EQ(c.probes[1].body, 1);  // the joint's body_i (the wheel) by default
 }
 
+// The mechanism reader takes its defaults from mbd::SimulationOptions; the GGL solver's own
+// defaults must be the same tolerances, or switching method would silently change them.
+TEST(MultibodyCase, PartitionedAndGglMethodsShareTheirDefaultTolerances) {
+  const mbd::SimulationOptions partitioned;
+  const mbd::GglOptions ggl;
+  EXPECT_EQ(partitioned.integrator.rtol, ggl.integrator.rtol);
+  EXPECT_EQ(partitioned.integrator.atol, ggl.integrator.atol);
+  EXPECT_EQ(partitioned.newton.tolerance, ggl.projection.tolerance);
+}
+
 TEST(MultibodyCase, GivenIndependentCoordinatesBecomeTheInitialPartition) {
   const std::string fixed = replace(crank_slider, "[output]", "[mechanism.solver]\nindependent = [\"slider.x\"]\n\n[output]");
   const MultibodyCase c = *load_case_from_string(fixed, "case.toml").mechanism;

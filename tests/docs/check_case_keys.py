@@ -14,7 +14,7 @@ root = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__
 
 # Reader methods (toml_reader.hpp) and helpers in src/case that take the key as the first
 # string argument, optionally after the reader (`f(t, "key", ...)`).
-calls = ("quantity optional_quantity quantity_or quantity_list integer_or boolean_or string_or choice_or "
+calls = ("quantity optional_quantity quantity_or quantity_list integer_or boolean_or string_or choice_or enum_or "
          "table tables node has fail required_choice pair required_direction body point joint find_named "
          "check_inside only_for").split()
 call_re = re.compile(r"\b(?:%s)\(\s*(?:[A-Za-z_][A-Za-z_0-9]*\s*,\s*)?\"([A-Za-z_][A-Za-z_0-9]*)\"" % "|".join(calls))

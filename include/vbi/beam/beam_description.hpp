@@ -5,6 +5,8 @@
 #include <optional>
 #include <vector>
 
+#include "vbi/enum_names.hpp"
+
 namespace vbi {
 
 struct SectionProperties {
@@ -42,6 +44,12 @@ struct PointSprings {
 /// Support at a span boundary. Pinned: u, w fixed. Roller: w fixed. Clamped: u, w, θ fixed.
 /// Free: nothing. Elastic: nothing fixed, springs act (`springs`).
 enum class SupportKind { Free, Pinned, Roller, Clamped, Elastic };
+/// The case-file names ([beam] supports).
+inline constexpr EnumNames<SupportKind, 5> support_kind_names{{{SupportKind::Free, "free"},
+                                                               {SupportKind::Pinned, "pinned"},
+                                                               {SupportKind::Roller, "roller"},
+                                                               {SupportKind::Clamped, "clamped"},
+                                                               {SupportKind::Elastic, "elastic"}}};
 
 struct Support {
   SupportKind kind = SupportKind::Pinned;
@@ -70,6 +78,9 @@ struct DiscreteFoundation {
 };
 
 enum class MassMatrixKind { Consistent, Lumped };
+/// The case-file names ([beam] mass_matrix).
+inline constexpr EnumNames<MassMatrixKind, 2> mass_matrix_kind_names{
+    {{MassMatrixKind::Consistent, "consistent"}, {MassMatrixKind::Lumped, "lumped"}}};
 
 /// C = alpha M + beta K_beam (+ foundation dampers). Either given directly or from damping
 /// ratios at two modes of the undamped beam: ζ_i = alpha / (2 ω_i) + beta ω_i / 2.

@@ -14,9 +14,14 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "vbi/enum_names.hpp"
+
 namespace vbi {
 
 enum class ModeMethod { Automatic, Dense, SubspaceIteration };
+/// The case-file names ([modes] method).
+inline constexpr EnumNames<ModeMethod, 3> mode_method_names{
+    {{ModeMethod::Automatic, "auto"}, {ModeMethod::Dense, "dense"}, {ModeMethod::SubspaceIteration, "subspace"}}};
 
 struct ModeOptions {
   int count = 10;

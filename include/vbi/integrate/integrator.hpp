@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vbi/enum_names.hpp"
 #include "vbi/integrate/ode_system.hpp"
 
 namespace vbi {
@@ -22,12 +23,25 @@ enum class NonlinearSolverKind { FixedPoint, Newton };
 /// Jacobian factored by KLU, or the system's own structured solve (OdeSystem::solve_newton).
 enum class LinearSolverKind { DenseDifferenceQuotient, SparseKlu, SystemProvided };
 
+/// The case-file names ([integrator] method, nonlinear, linear) and summary.json's.
+inline constexpr EnumNames<IntegrationMethod, 3> integration_method_names{
+    {{IntegrationMethod::Adams, "adams"}, {IntegrationMethod::Bdf, "bdf"}, {IntegrationMethod::Exact, "exact"}}};
+inline constexpr EnumNames<NonlinearSolverKind, 2> nonlinear_solver_names{
+    {{NonlinearSolverKind::FixedPoint, "fixed_point"}, {NonlinearSolverKind::Newton, "newton"}}};
+inline constexpr EnumNames<LinearSolverKind, 3> linear_solver_names{{{LinearSolverKind::SystemProvided, "structured"},
+                                                                     {LinearSolverKind::DenseDifferenceQuotient, "dense"},
+                                                                     {LinearSolverKind::SparseKlu, "klu"}}};
+
+/// The defaults here are the defaults of every case file's [integrator] table: the case readers
+/// take them from a default-constructed IntegratorOptions, nowhere else.
 struct IntegratorOptions {
   IntegrationMethod method = IntegrationMethod::Adams;
   NonlinearSolverKind nonlinear = NonlinearSolverKind::FixedPoint;
   LinearSolverKind linear = LinearSolverKind::DenseDifferenceQuotient;
   double rtol = 1e-8;
-  double atol = 1e-12;  ///< multiplied by OdeSystem::tolerance_scales()
+  /// Multiplied by OdeSystem::tolerance_scales(): a coupled system's natural scales (the static
+  /// deflection, and ω₁ times it), so 1e-8 is 1e-8 of those; 1 per state where a system gives none.
+  double atol = 1e-8;
   double max_step = 0.0;      ///< 0: no limit
   double initial_step = 0.0;  ///< 0: CVODE's estimate
   int max_order = 0;          ///< 0: method's maximum (12 Adams, 5 BDF)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vbi/enum_names.hpp"
 #include "vbi/mbd/model.hpp"
 #include "vbi/mbd/simulate.hpp"
 
@@ -29,6 +30,21 @@ enum class MechanismQuantity {
   ReactionMoment,     ///< moment of that reaction about the joint's point on the body, N m
   ConstraintResidual  ///< ||Phi||_inf over all equations, m (rad for angle equations)
 };
+/// The case-file names ([[probes]] quantity), also the history columns' and summary.json's.
+inline constexpr EnumNames<MechanismQuantity, 13> mechanism_quantity_names{
+    {{MechanismQuantity::X, "x"},
+     {MechanismQuantity::Y, "y"},
+     {MechanismQuantity::Phi, "phi"},
+     {MechanismQuantity::Vx, "vx"},
+     {MechanismQuantity::Vy, "vy"},
+     {MechanismQuantity::Omega, "omega"},
+     {MechanismQuantity::Ax, "ax"},
+     {MechanismQuantity::Ay, "ay"},
+     {MechanismQuantity::Alpha, "alpha"},
+     {MechanismQuantity::ReactionX, "reaction_x"},
+     {MechanismQuantity::ReactionY, "reaction_y"},
+     {MechanismQuantity::ReactionMoment, "reaction_moment"},
+     {MechanismQuantity::ConstraintResidual, "constraint_residual"}}};
 
 /// "x", "y", "phi", "vx", ..., "reaction_moment", "constraint_residual" (the case-file names).
 [[nodiscard]] const char* to_string(MechanismQuantity q);

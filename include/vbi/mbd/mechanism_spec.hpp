@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "vbi/enum_names.hpp"
 #include "vbi/mbd/ggl_dae.hpp"
 #include "vbi/mbd/mechanism_probe.hpp"
 #include "vbi/mbd/model.hpp"
@@ -18,6 +19,9 @@ enum class MechanismMethod {
   Partitioned,  ///< generalized coordinate partitioning, Adams (CVODE): the paper's algorithm
   Ggl           ///< the stabilised index-2 DAE in IDA (BDF): an independent cross-check
 };
+/// The case-file names ([solver] method), also summary.json's.
+inline constexpr EnumNames<MechanismMethod, 2> mechanism_method_names{
+    {{MechanismMethod::Partitioned, "partitioned"}, {MechanismMethod::Ggl, "ggl"}}};
 
 /// [mechanism.solver]. Only the options of the chosen method are used.
 struct MechanismSolverOptions {

@@ -31,8 +31,17 @@ struct RepartitionPolicy {
   int max_newton_iterations = 5;
 };
 
+/// The paper's Adams–Moulton with a fixed-point corrector; the mechanism's states carry no
+/// tolerance scales, so atol is in m, rad, m/s and rad/s.
+[[nodiscard]] inline vbi::IntegratorOptions default_mechanism_integrator() {
+  vbi::IntegratorOptions o;
+  o.atol = 1e-10;
+  return o;
+}
+
+/// The defaults of a mechanism case's [solver] table: the case reader takes them from here.
 struct SimulationOptions {
-  vbi::IntegratorOptions integrator;  ///< Adams, fixed point by default (the paper's method)
+  vbi::IntegratorOptions integrator = default_mechanism_integrator();
   NewtonOptions newton;
   RepartitionPolicy repartition;
   double rank_threshold = default_rank_threshold;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vbi/enum_names.hpp"
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/simulate/coupled_system.hpp"
 #include "vbi/simulate/simulation_spec.hpp"
@@ -52,7 +53,11 @@ enum class ContactEventKind {
   Recontact,   ///< and closed again
   Stop,        ///< a sliding wheel came to rest
 };
-/// The name in summary.json and on the terminal: "lift_off", "separation", "recontact", "stop".
+/// The names in summary.json and on the terminal.
+inline constexpr EnumNames<ContactEventKind, 4> contact_event_kind_names{{{ContactEventKind::LiftOff, "lift_off"},
+                                                                          {ContactEventKind::Separation, "separation"},
+                                                                          {ContactEventKind::Recontact, "recontact"},
+                                                                          {ContactEventKind::Stop, "stop"}}};
 [[nodiscard]] const char* to_string(ContactEventKind kind);
 
 struct ContactEvent {
@@ -63,6 +68,9 @@ struct ContactEvent {
 };
 
 enum class RunStatus { Ok, Failed, Interrupted };
+/// summary.json's "status".
+inline constexpr EnumNames<RunStatus, 3> run_status_names{
+    {{RunStatus::Ok, "ok"}, {RunStatus::Failed, "failed"}, {RunStatus::Interrupted, "interrupted"}}};
 
 struct RunSummary {
   RunStatus status = RunStatus::Ok;

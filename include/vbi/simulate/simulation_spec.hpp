@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vbi/beam/beam_model.hpp"
+#include "vbi/enum_names.hpp"
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/loads/moving_load.hpp"
 #include "vbi/loads/road_profile.hpp"
@@ -22,6 +23,14 @@ enum class ProbeQuantity {
   ContactForce,      ///< force between moving mass and beam, N (compression +)
   MassDisplacement,  ///< vertical displacement of the moving mass, m (up +)
 };
+/// The case-file names ([[probes]] quantity), also summary.json's; the first five are the beam's.
+inline constexpr EnumNames<ProbeQuantity, 7> probe_quantity_names{{{ProbeQuantity::Deflection, "deflection"},
+                                                                   {ProbeQuantity::Velocity, "velocity"},
+                                                                   {ProbeQuantity::Acceleration, "acceleration"},
+                                                                   {ProbeQuantity::Longitudinal, "longitudinal"},
+                                                                   {ProbeQuantity::Rotation, "rotation"},
+                                                                   {ProbeQuantity::ContactForce, "contact_force"},
+                                                                   {ProbeQuantity::MassDisplacement, "mass_displacement"}}};
 
 struct Probe {
   std::string name;

@@ -151,6 +151,8 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// The coupled response of the rigid wheels at the current evaluation: the matrix A (ë_i per
   /// unit λ_j, or ė_i per unit impulse), and what a unit force does to each vehicle and the beam.
   void rigid_coupling(double t, const ConstVectorRef& d, const ConstVectorRef& dv, RigidCoupling& out) const;
+  void rigid_vehicle_response(double t, RigidCoupling& out) const;
+  void rigid_beam_response(const ConstVectorRef& d, const ConstVectorRef& dv, RigidCoupling& out) const;
   // The initial state (vehicle_statics.cpp): the coupled static equilibrium at rest, then the
   // vehicles' speeds.
   void solve_static_start();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vbi/beam/beam_model.hpp"
+#include "vbi/enum_names.hpp"
 #include "vbi/mbd/mechanism_probe.hpp"
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/mbd/assembly.hpp"
@@ -28,6 +29,9 @@ namespace vbi {
 ///   Rigid   N is a Lagrange multiplier keeping δ = 0 (the wheel follows the surface, like
 ///           the moving mass in continuous contact; tensile values are reported, not clipped)
 enum class ContactLaw { Hertz, Linear, Rigid };
+/// The case-file names ([[vehicles.wheels]] contact).
+inline constexpr EnumNames<ContactLaw, 3> contact_law_names{
+    {{ContactLaw::Hertz, "hertz"}, {ContactLaw::Linear, "linear"}, {ContactLaw::Rigid, "rigid"}}};
 
 /// Tangential behaviour of a wheel at its contact point (the bottom of the wheel):
 ///   FreeRolling  no longitudinal force; the wheel's spin is free;
@@ -36,6 +40,9 @@ enum class ContactLaw { Hertz, Linear, Rigid };
 ///   Torque       a drive (> 0) or brake (< 0) torque between the wheel and its mount, with
 ///                the same friction law as the traction limit (rolls while |T| < μ₀ N).
 enum class WheelTraction { FreeRolling, Locked, Torque };
+/// The case-file names ([[vehicles.wheels]] braking).
+inline constexpr EnumNames<WheelTraction, 3> wheel_traction_names{
+    {{WheelTraction::FreeRolling, "free"}, {WheelTraction::Locked, "locked"}, {WheelTraction::Torque, "torque"}}};
 
 struct WheelSpec {
   std::string name;
@@ -75,6 +82,12 @@ enum class WheelQuantity {
   Overlap,        ///< δ, m
   ContactX        ///< x of the contact point, m
 };
+/// The case-file names ([[probes]] quantity) and summary.json's.
+inline constexpr EnumNames<WheelQuantity, 5> wheel_quantity_names{{{WheelQuantity::ContactForce, "contact_force"},
+                                                                   {WheelQuantity::FrictionForce, "friction_force"},
+                                                                   {WheelQuantity::SlipVelocity, "slip_velocity"},
+                                                                   {WheelQuantity::Overlap, "overlap"},
+                                                                   {WheelQuantity::ContactX, "contact_x"}}};
 [[nodiscard]] const char* to_string(WheelQuantity q);
 [[nodiscard]] const char* unit_of(WheelQuantity q);
 
