@@ -265,33 +265,34 @@ double BeamDynamics::energy(const ConstVectorRef& d, const ConstVectorRef& v) co
   return 0.5 * v.dot(beam_.mass() * v) + 0.5 * d.dot(beam_.stiffness() * d);
 }
 
-void BeamDynamics::prepare_newton(double gamma) {
+void BeamDynamics::NewtonBlock::prepare(double gamma) {
   gamma_ = gamma;
   // (I − γJ) with J = [0 I; −M⁻¹K −M⁻¹C] reduces to (M + γC + γ²K) x₂ = M b₂ − γ K b₁.
-  if (reduction_.enabled) {
-    Eigen::MatrixXd a = gamma * modal_damping_;
-    a.diagonal() += Eigen::VectorXd::Ones(n_) + gamma * gamma * omega2_;
-    newton_modal_.compute(a);
+  if (beam_.reduction_.enabled) {
+    Eigen::MatrixXd a = gamma * beam_.modal_damping_;
+    a.diagonal() += Eigen::VectorXd::Ones(beam_.n_) + gamma * gamma * beam_.omega2_;
+    modal_.compute(a);
   } else {
-    const Eigen::SparseMatrix<double> a = beam_.mass() + gamma * beam_.damping() + (gamma * gamma) * beam_.stiffness();
-    newton_nodal_.factor(a, n_ <= dense_limit);
+    const BeamModel& m = beam_.beam_;
+    const Eigen::SparseMatrix<double> a = m.mass() + gamma * m.damping() + (gamma * gamma) * m.stiffness();
+    nodal_.factor(a, beam_.n_ <= dense_limit);
   }
 }
 
-void BeamDynamics::solve_newton(VectorRef b_d, VectorRef b_v) const {
+void BeamDynamics::NewtonBlock::solve(VectorRef b_d, VectorRef b_v) const {
   Eigen::VectorXd x2;
-  if (reduction_.enabled) {
-    x2 = newton_modal_.solve(b_v - gamma_ * omega2_.cwiseProduct(b_d));
+  if (beam_.reduction_.enabled) {
+    x2 = modal_.solve(b_v - gamma_ * beam_.omega2_.cwiseProduct(b_d));
   } else {
-    x2 = newton_nodal_.solve(beam_.mass() * b_v - gamma_ * (beam_.stiffness() * b_d));
+    x2 = nodal_.solve(beam_.beam_.mass() * b_v - gamma_ * (beam_.beam_.stiffness() * b_d));
   }
   b_d += gamma_ * x2;
   b_v = x2;
 }
 
-Eigen::VectorXd BeamDynamics::newton_load_response(const Eigen::VectorXd& load) const {
-  if (reduction_.enabled) return gamma_ * newton_modal_.solve(load);
-  return gamma_ * newton_nodal_.solve(load);
+Eigen::VectorXd BeamDynamics::NewtonBlock::load_response(const Eigen::VectorXd& load) const {
+  if (beam_.reduction_.enabled) return gamma_ * modal_.solve(load);
+  return gamma_ * nodal_.solve(load);
 }
 
 bool BeamDynamics::has_probe(std::size_t index) const { return index < probes_.size() && probes_[index] != nullptr; }

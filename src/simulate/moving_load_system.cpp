@@ -182,11 +182,11 @@ double MovingLoadSystem::contact_force(double t, const Vector& y) const {
 
 void MovingLoadSystem::prepare_newton(double, const ConstVectorRef&, double gamma) {
   gamma_ = gamma;
-  beam_.prepare_newton(gamma);
+  beam_newton_.prepare(gamma);
 }
 
 void MovingLoadSystem::solve_newton(VectorRef b) {
-  beam_.solve_newton(b.head(n_), b.segment(n_, n_));
+  beam_newton_.solve(b.head(n_), b.segment(n_, n_));
   if (hertz()) {
     // The mass's own 2x2 block with the linearised contact stiffness k: z̈ ≈ −(k/m) z.
     const double k_over_m = hertz_linear_stiffness_ / spec_.load.mass_kg;

@@ -40,46 +40,23 @@ using namespace vehicle_detail;
 VehicleBridgeSystem::~VehicleBridgeSystem() = default;
 
 VehicleBridgeSystem::VehicleBridgeSystem(const VehicleSimulationSpec& spec)
-    : spec_(spec), newton_(std::make_unique<Newton>()) {
-  check_spec(spec_);
-  const double weight = total_weight(spec_);
-  if (!spec_.rigid_bridge) {
-    beam_ = std::make_unique<BeamDynamics>(spec_.beam, spec_.reduction, beam_probe_list(spec_.probes), weight);
-    n_ = beam_->n();
-    nodes_ = spec_.beam.node_x();
-  }
-  road_ = std::make_unique<Road>(beam_.get(), spec_.beam.length_m(), spec_.road_profile);
-  Eigen::Index offset = 2 * n_;
-  for (const VehicleSpec& vs : spec_.vehicles) {
-    vehicles_.push_back(build_vehicle(vs, offset));
-    offset += 2 * vehicles_.back()->ni;
-  }
-  size_ = offset;
+    : VehicleBridgeSystem(std::make_shared<const VehicleBridgeModel>(spec)) {}
+
+VehicleBridgeSystem::VehicleBridgeSystem(std::shared_ptr<const VehicleBridgeModel> model)
+    : model_(std::move(model)),
+      spec_(model_->spec()),
+      beam_(model_->beam()),
+      road_(model_->road()),
+      n_(model_->beam_coordinates()),
+      size_(model_->size()),
+      wheel_count_(model_->wheel_count()),
+      rigid_wheels_(model_->rigid_wheels()),
+      nodes_(model_->nodes()),
+      newton_(std::make_unique<Newton>()) {
+  for (const VehicleModel& vm : model_->vehicles()) vehicles_.push_back(std::make_unique<Vehicle>(vm));
+  if (beam_) newton_->beam = std::make_unique<BeamDynamics::NewtonBlock>(*beam_);
   shapes_.resize(wheel_count_);
-  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
-    Vehicle& v = *vehicles_[k];
-    for (std::size_t i = 0; i < v.wheels.size(); ++i) {
-      if (v.wheels[i].law == ContactLaw::Rigid) rigid_wheels_.emplace_back(k, i);
-    }
-    v.rigid_static_N_per_m = vehicle_load(v.model) / static_cast<double>(v.wheels.size()) / rigid_static_overlap_m;
-  }
-  if (!rigid_wheels_.empty() && spec_.integrator.method == IntegrationMethod::Bdf &&
-      spec_.integrator.linear == LinearSolverKind::SystemProvided) {
-    throw std::invalid_argument(
-        "rigid wheel contact couples the wheel forces algebraically, which vbi's structured Newton solve does not "
-        "model: use integrator.linear = \"dense\" with BDF, or the Adams method");
-  }
   work_force_.resize(n_);
-
-  // Events: per wheel δ and the two node brackets; per friction wheel the kinks of sat().
-  event_count_ = static_cast<int>(3 * wheel_count_);
-  for (const auto& v : vehicles_) {
-    for (const WheelSpec& w : v->wheels) event_count_ += w.traction == WheelTraction::FreeRolling ? 0 : 2;
-  }
-
-  set_tolerance_scales();
-  set_probe_infos();
-
   try {
     solve_static_start();
   } catch (const mbd::ConstraintSolveError& e) {
@@ -89,93 +66,7 @@ VehicleBridgeSystem::VehicleBridgeSystem(const VehicleSimulationSpec& spec)
         "static equilibrium of the vehicles at t = 0 not found: under their weight ({:.4g} N) the bodies move "
         "further than the joints allow, so the vehicle is overloaded for its suspension (or a spring is missing or "
         "too soft): check the masses and the spring stiffnesses [{}]",
-        total_weight(spec_), e.what()));
-  }
-}
-
-std::unique_ptr<VehicleBridgeSystem::Vehicle> VehicleBridgeSystem::build_vehicle(const VehicleSpec& vs,
-                                                                                 Eigen::Index offset) {
-  auto v = std::make_unique<Vehicle>();
-  v->name = vs.name;
-  v->model = vs.model;
-  v->wheels = vs.wheels;
-  v->first_wheel = wheel_count_;
-  wheel_count_ += vs.wheels.size();
-  v->static_start = vs.static_start;
-  v->newton = vs.newton;
-  v->repartition = vs.repartition;
-  v->rank_threshold = vs.rank_threshold;
-  for (const WheelSpec& w : v->wheels) {
-    if (w.traction != WheelTraction::Locked) continue;
-    const double angle = vs.initial.q[mbd::coordinate_index(w.body, mbd::Coordinate::Phi)] -
-                         vs.initial.q[mbd::coordinate_index(w.mount, mbd::Coordinate::Phi)];
-    v->model.constraints.emplace_back(
-        mbd::RelativeAngleConstraint{w.name + " lock", w.body, mbd::Vec2::Zero(), w.mount, mbd::Vec2::Zero(), angle});
-  }
-  mbd::validate(v->model);
-  mbd::State s = vs.initial;
-  mbd::check_coordinate_size(v->model, s.q, "initial.q", "VehicleBridgeSystem");
-  s.qd = Eigen::VectorXd::Zero(s.q.size());
-  mbd::project_initial_conditions(v->model, 0.0, s, v->newton);
-  const Eigen::MatrixXd phi_q = mbd::constraint_jacobian(v->model, s.q, 0.0);
-  mbd::Partition p = mbd::choose_partition(v->model, phi_q, v->rank_threshold);
-  if (vs.initial_partition) {
-    mbd::validate(v->model, *vs.initial_partition);
-    if (!(mbd::pivot_ratio(phi_q, vs.initial_partition->dependent) > v->rank_threshold)) {
-      throw std::invalid_argument(fmt::format("vehicle '{}': the given initial partition ({}) has a singular "
-                                              "dependent block at t = 0",
-                                              vs.name, mbd::describe(v->model, *vs.initial_partition)));
-    }
-    p = *vs.initial_partition;
-  }
-  v->dynamics = std::make_unique<mbd::PartitionedDynamics>(v->model, p, s, v->newton);
-  v->dynamics->extrapolate_warm_start(true);
-  v->ni = v->dynamics->independent_count();
-  v->offset = offset;
-  v->external = Eigen::VectorXd::Zero(mbd::coordinate_count(v->model));
-  v->qddi = Eigen::VectorXd::Zero(v->ni);
-  v->contact.resize(v->wheels.size());
-  v->bracket.assign(v->wheels.size(), 0);
-  return v;
-}
-
-void VehicleBridgeSystem::set_tolerance_scales() {
-  // The beam's, and for every vehicle coordinate the beam's deflection scale
-  // (positions and angles alike, so that a re-partition keeps them valid) and ω₁ times it.
-  const double length_scale = beam_ ? beam_->deflection_scale_m() : 1e-3;
-  const double rate_scale = length_scale * (beam_ ? beam_->omega1_rad_per_s() : 10.0);
-  scales_.resize(size_);
-  if (beam_) scales_.head(2 * n_) = beam_->scales();
-  for (const auto& v : vehicles_) {
-    scales_.segment(v->offset, v->ni).setConstant(length_scale);
-    scales_.segment(v->offset + v->ni, v->ni).setConstant(rate_scale);
-  }
-}
-
-void VehicleBridgeSystem::set_probe_infos() {
-  for (const VehicleProbe& p : spec_.probes) {
-    ProbeInfo info;
-    info.probe = p.beam;
-    switch (p.kind) {
-      case VehicleProbeKind::Beam:
-        info.quantity = vbi::to_string(p.beam.quantity);
-        info.unit = vbi::unit_of(p.beam.quantity);
-        info.needs_second_derivative = p.beam.quantity == ProbeQuantity::Acceleration;
-        info.deflection = p.beam.quantity == ProbeQuantity::Deflection;
-        break;
-      case VehicleProbeKind::Body:
-        info.quantity = vbi::to_string(p.body.quantity);
-        info.unit = vbi::unit_of(p.body.quantity);
-        info.probe.x_m = std::nan("");
-        break;
-      case VehicleProbeKind::Wheel:
-        info.quantity = to_string(p.wheel_quantity);
-        info.unit = unit_of(p.wheel_quantity);
-        info.probe.x_m = std::nan("");
-        break;
-    }
-    if (p.vehicle >= vehicles_.size()) throw std::invalid_argument(fmt::format("probe '{}': no vehicle {}", p.beam.name, p.vehicle));
-    infos_.push_back(info);
+        model_->total_weight_N(), e.what()));
   }
 }
 
@@ -205,13 +96,13 @@ void VehicleBridgeSystem::kinematics(Vehicle& v) const {
     c.vx = qd[k];
     c.vy = qd[k + 1];
     c.omega = qd[k + 2];
-    c.on_beam = road_->on_deck(c.x_m);
+    c.on_beam = road_.on_deck(c.x_m);
   }
 }
 
 void VehicleBridgeSystem::surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index,
                                   WheelContact& c) const {
-  const RoadSurface s = road_->surface(c.x_m, d, dv, shapes_[wheel_index]);
+  const RoadSurface s = road_.surface(c.x_m, d, dv, shapes_[wheel_index]);
   c.w = s.height_m;
   c.slope = s.slope;
   c.w_rate = s.height_rate_m_per_s;

@@ -18,25 +18,47 @@
 
 namespace vbi {
 
+// One vehicle in a run: views of its VehicleModel, then its state and workspace.
 struct VehicleBridgeSystem::Vehicle {
-  std::string name;
-  mbd::Model model;
-  std::vector<WheelSpec> wheels;
-  std::size_t first_wheel = 0;  // global index of wheels[0]
-  bool static_start = true;
-  mbd::NewtonOptions newton;
-  mbd::RepartitionPolicy repartition;
-  double rank_threshold = mbd::default_rank_threshold;
+  explicit Vehicle(const VehicleModel& m)
+      : name(m.name),
+        model(m.model),
+        wheels(m.wheels),
+        first_wheel(m.first_wheel),
+        static_start(m.static_start),
+        newton(m.newton),
+        repartition(m.repartition),
+        rank_threshold(m.rank_threshold),
+        ni(m.ni),
+        offset(m.offset),
+        rigid_static_N_per_m(m.rigid_static_N_per_m),
+        dynamics(std::make_unique<mbd::PartitionedDynamics>(m.model, m.initial_partition, m.initial, m.newton)),
+        external(Eigen::VectorXd::Zero(mbd::coordinate_count(m.model))),
+        qddi(Eigen::VectorXd::Zero(m.ni)),
+        contact(m.wheels.size()),
+        bracket(m.wheels.size(), 0) {
+    dynamics->extrapolate_warm_start(true);
+  }
+  const std::string& name;
+  const mbd::Model& model;
+  const std::vector<WheelSpec>& wheels;
+  const std::size_t first_wheel;  // global index of wheels[0]
+  const bool static_start;
+  const mbd::NewtonOptions& newton;
+  const mbd::RepartitionPolicy& repartition;
+  const double rank_threshold;
+  const Eigen::Index ni;
+  const Eigen::Index offset;  // of [q_i, q̇_i] in y
+  const double rigid_static_N_per_m;  // rigid wheels in the static start (rigid_static_overlap_m)
+  // The partition (inside dynamics) is state: a re-partition changes it.
   std::unique_ptr<mbd::PartitionedDynamics> dynamics;
-  Eigen::Index ni = 0;
-  Eigen::Index offset = 0;  // of [q_i, q̇_i] in y
-  double rigid_static_N_per_m = 0.0;  // rigid wheels in the static start (rigid_static_overlap_m)
   Eigen::VectorXd external, qddi;
   std::vector<WheelContact> contact;
   std::vector<int> bracket;  // per wheel: the number of beam nodes at or behind the contact point
 };
 
 struct VehicleBridgeSystem::Newton {
+  std::unique_ptr<BeamDynamics::NewtonBlock> beam;  // null for a rigid bridge
   double gamma = 0.0;
   Eigen::MatrixXd H;  // n × 2W: x_v response to each contact force component
   Eigen::MatrixXd P;  // 4W × 2W: surface values of that response

@@ -72,7 +72,7 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
   // and along the road's profile, is left out of J).
   for (Eigen::Index c = 0; c < nz; ++c) {
     zp = z;
-    const double sigma = relative_perturbation * std::max(std::abs(z(c)), scales_(v.offset + c));
+    const double sigma = relative_perturbation * std::max(std::abs(z(c)), model_->tolerance_scales()(v.offset + c));
     zp(c) += sigma;
     configure(v, t, zp);
     kinematics(v);
@@ -97,7 +97,7 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
 void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, double gamma) {
   Newton& nw = *newton_;
   nw.gamma = gamma;
-  if (beam_) beam_->prepare_newton(gamma);
+  if (beam_) newton_->beam->prepare(gamma);
   Vector& ydot = work_rates_[2];
   ydot.resize(size_);
   evaluate(t, y, &ydot);
@@ -135,7 +135,7 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
         load.setZero();
         // Force on the beam per unit contact force: −N downward, −T along.
         BeamDynamics::add_point_load(s, k == 1 ? -1.0 : 0.0, k == 0 ? -1.0 : 0.0, load);
-        nw.H.col(2 * static_cast<Eigen::Index>(j) + k) = beam_->newton_load_response(load);
+        nw.H.col(2 * static_cast<Eigen::Index>(j) + k) = newton_->beam->load_response(load);
       }
     }
     for (std::size_t j = 0; j < wheel_count_; ++j) {
@@ -169,7 +169,7 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
   const Eigen::Index Z = size_ - 2 * n_;
   nw.s0.setZero();
   if (beam_) {
-    beam_->solve_newton(b.head(n_), b.segment(n_, n_));
+    newton_->beam->solve(b.head(n_), b.segment(n_, n_));
     const auto xd = b.head(n_);
     const auto xv = b.segment(n_, n_);
     for (std::size_t j = 0; j < wheel_count_; ++j) {

@@ -160,5 +160,37 @@ TEST(VehicleRepartition, APendulumSwingingOnACartIsRepartitionedAndKeepsItsEnerg
               summary.repartitions, lowest, worst, momentum);
 }
 
+// The model is immutable: a run changes nothing in it. Two systems built one after the other on
+// the same VehicleBridgeModel (the second after the first has crossed, braked wheels and all)
+// start from the same static equilibrium and reach the same extremes, bit for bit; a system
+// built from the spec alone agrees with them too.
+TEST(VehicleModel, OneModelDrivesTwoRunsToTheSameAnswer) {
+  testing::HalfCar car;
+  car.start = -1.0;
+  car.front_traction = WheelTraction::Locked;  // a lock constraint lives in the model
+  VehicleSimulationSpec spec = testing::vehicle_run(testing::three_span_bridge(), {car.vehicle()}, 0.4);
+  spec.integrator.rtol = spec.integrator.atol = 1e-6;
+  spec.probes = {testing::beam_probe("mid1", 4.0), testing::wheel_probe("front_force", 0, WheelQuantity::ContactForce)};
+  const auto model = std::make_shared<const VehicleBridgeModel>(spec);
+  const RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
+  std::vector<RunSummary> runs;
+  std::vector<Vector> starts;
+  for (int k = 0; k < 3; ++k) {
+    VehicleBridgeSystem system = k < 2 ? VehicleBridgeSystem(model) : VehicleBridgeSystem(spec);
+    starts.push_back(system.initial_state());
+    runs.push_back(run_coupled(system, control, nullptr));
+    ASSERT_EQ(runs.back().status, RunStatus::Ok) << runs.back().message;
+  }
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_EQ(starts[k], starts[0]);
+    EXPECT_EQ(runs[k].stats.steps, runs[0].stats.steps);
+    for (std::size_t p = 0; p < runs[0].probes.size(); ++p) {
+      EXPECT_EQ(runs[k].probes[p].min.value, runs[0].probes[p].min.value) << runs[0].probes[p].probe.name;
+      EXPECT_EQ(runs[k].probes[p].max.value, runs[0].probes[p].max.value) << runs[0].probes[p].probe.name;
+    }
+  }
+  EXPECT_LT(runs[0].probes[0].min.value, -1e-3);  // the car did load the first span
+}
+
 }  // namespace
 }  // namespace vbi

@@ -110,13 +110,6 @@ class BeamDynamics {
   [[nodiscard]] double deflection_scale_m() const { return wmax_; }
   [[nodiscard]] double omega1_rad_per_s() const { return omega1_; }
 
-  /// Factors M + γC + γ²K (or its modal counterpart) for solve_newton.
-  void prepare_newton(double gamma);
-  /// In place: [b_d, b_v] ← [x_d, x_v] of the Newton block with no coupling load.
-  void solve_newton(VectorRef b_d, VectorRef b_v) const;
-  /// x_v response to a unit generalized load column L: γ (M + γC + γ²K)⁻¹ L (x_d = γ x_v).
-  [[nodiscard]] Eigen::VectorXd newton_load_response(const Eigen::VectorXd& load) const;
-
   /// Probes. `index` is the position in the list given at construction; only beam quantities
   /// (deflection, velocity, acceleration, longitudinal, rotation) have a functional.
   [[nodiscard]] bool has_probe(std::size_t index) const;
@@ -155,6 +148,27 @@ class BeamDynamics {
     [[nodiscard]] Eigen::VectorXd solve(const Eigen::Ref<const Eigen::VectorXd>& b) const;
   };
   Factor mass_solver_;
+
+ public:
+  /// The beam block of the Newton matrix, M + γC + γ²K (or its modal counterpart) factored at
+  /// one γ: per-run workspace beside the BeamDynamics, which does not change once built.
+  class NewtonBlock {
+   public:
+    explicit NewtonBlock(const BeamDynamics& beam) : beam_(beam) {}
+    void prepare(double gamma);
+    /// In place: [b_d, b_v] ← [x_d, x_v] of the Newton block with no coupling load.
+    void solve(VectorRef b_d, VectorRef b_v) const;
+    /// x_v response to a unit generalized load column L: γ (M + γC + γ²K)⁻¹ L (x_d = γ x_v).
+    [[nodiscard]] Eigen::VectorXd load_response(const Eigen::VectorXd& load) const;
+
+   private:
+    const BeamDynamics& beam_;
+    double gamma_ = 0.0;
+    Factor nodal_;
+    Eigen::PartialPivLU<Eigen::MatrixXd> modal_;
+  };
+
+ private:
   // Modal representation
   Eigen::MatrixXd phi_;            // active DOFs × modes
   Eigen::VectorXd omega2_;         // ω²
@@ -164,12 +178,9 @@ class BeamDynamics {
   Vector scales_;
   double wmax_ = 0.0;
   double omega1_ = 1.0;
-  // Newton block
-  double gamma_ = 0.0;
-  Factor newton_nodal_;
+  // Caches filled on first use (not thread-safe: a BeamDynamics belongs to one run).
   mutable Factor stiffness_solver_;
   mutable bool stiffness_ready_ = false;
-  Eigen::PartialPivLU<Eigen::MatrixXd> newton_modal_;
   mutable std::unique_ptr<Shape> scratch_;
 };
 

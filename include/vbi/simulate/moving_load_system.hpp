@@ -87,6 +87,7 @@ class MovingLoadSystem final : public CoupledSystem {
   SimulationSpec spec_;
   double length_ = 0.0;
   BeamDynamics beam_;
+  BeamDynamics::NewtonBlock beam_newton_{beam_};
   Road road_;  // what the mass rides (reads beam_)
   int n_ = 0;
   std::vector<ProbeInfo> infos_;

@@ -4,6 +4,11 @@
 //
 //   y = [ d (n) | ḋ (n) | q_i, q̇_i of vehicle 0 | q_i, q̇_i of vehicle 1 | ... ]
 //
+// (the layout in full: vehicle_bridge_model.hpp). What does not change during a run is the
+// VehicleBridgeModel; this system holds the state beside y (each vehicle's partition, the
+// wheels' node brackets, the crossing window, the static start's result) and the workspace of
+// one evaluation (the vehicles' PartitionedDynamics, the contact values, the Newton block).
+//
 // rhs(t, y), per vehicle (PartitionedDynamics, paper steps 3-5):
 //   q_i, q̇_i → dependent q_d, q̇_d (Newton on Φ = 0, velocity equation)
 //   wheel centre (x, y), rates, spin ω → surface at x: w, ∂w/∂x, ẇ, u̇ (shape functions)
@@ -38,6 +43,7 @@
 #include "vbi/simulate/coupled_system.hpp"
 #include "vbi/simulate/road.hpp"
 #include "vbi/simulate/run.hpp"
+#include "vbi/simulate/vehicle_bridge_model.hpp"
 #include "vbi/simulate/vehicle_spec.hpp"
 
 namespace vbi {
@@ -63,13 +69,15 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// std::invalid_argument for a bad specification, mbd errors when the vehicle cannot be
   /// assembled, std::runtime_error when the static equilibrium is not found.
   explicit VehicleBridgeSystem(const VehicleSimulationSpec& spec);
+  /// A system on a model built before (it may be shared by several systems, one per run).
+  explicit VehicleBridgeSystem(std::shared_ptr<const VehicleBridgeModel> model);
   ~VehicleBridgeSystem() override;
 
   // OdeSystem
   [[nodiscard]] Eigen::Index size() const override { return size_; }
   void rhs(double t, const ConstVectorRef& y, VectorRef ydot) override;
-  [[nodiscard]] Vector tolerance_scales() const override { return scales_; }
-  [[nodiscard]] int event_count() const override { return event_count_; }
+  [[nodiscard]] Vector tolerance_scales() const override { return model_->tolerance_scales(); }
+  [[nodiscard]] int event_count() const override { return model_->event_count(); }
   void events(double t, const ConstVectorRef& y, VectorRef g) override;
   [[nodiscard]] bool has_newton_solver() const override { return true; }
   [[nodiscard]] bool newton_matrix_varies() const override { return true; }
@@ -78,7 +86,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
 
   // CoupledSystem
   [[nodiscard]] Vector initial_state() override { return initial_; }
-  [[nodiscard]] const std::vector<ProbeInfo>& probe_infos() const override { return infos_; }
+  [[nodiscard]] const std::vector<ProbeInfo>& probe_infos() const override { return model_->probe_infos(); }
   [[nodiscard]] double probe(std::size_t index, double t, const Vector& y, const Vector& ydot) const override;
   [[nodiscard]] bool probe_rate(std::size_t index, double t, const Vector& y, const Vector& ydot,
                                 const Vector& yddot, double& rate) const override;
@@ -100,6 +108,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] std::string state_name(Eigen::Index i) const override;
 
   [[nodiscard]] const VehicleSimulationSpec& spec() const { return spec_; }
+  [[nodiscard]] const VehicleBridgeModel& model() const { return *model_; }
   [[nodiscard]] std::size_t vehicle_count() const { return vehicles_.size(); }
   /// The vehicle model as integrated (with the lock constraints of locked wheels).
   [[nodiscard]] const mbd::Model& vehicle_model(std::size_t k) const;
@@ -118,12 +127,6 @@ class VehicleBridgeSystem final : public CoupledSystem {
 
  private:
   struct Vehicle;
-  // Construction: one vehicle's workspace (the lock constraints of locked wheels added, its
-  // initial partition chosen) with its states at `offset` in y; the states' tolerance scales;
-  // the probes' columns.
-  std::unique_ptr<Vehicle> build_vehicle(const VehicleSpec& vs, Eigen::Index offset);
-  void set_tolerance_scales();
-  void set_probe_infos();
   void evaluate(double t, const ConstVectorRef& y, Vector* ydot) const;
   void ensure(double t, const Vector& y) const;
   void configure(Vehicle& v, double t, const ConstVectorRef& z) const;
@@ -164,23 +167,24 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] double body_probe(std::size_t k, const MechanismProbe& probe, double t, const Vector& y) const;
   [[nodiscard]] Eigen::VectorXd pack(const Vehicle& v) const;
 
-  VehicleSimulationSpec spec_;
-  std::unique_ptr<BeamDynamics> beam_;  // null for a rigid bridge
-  std::unique_ptr<Road> road_;          // what every wheel rolls on (reads beam_)
-  int n_ = 0;
-  Eigen::Index size_ = 0;
-  int event_count_ = 0;
+  std::shared_ptr<const VehicleBridgeModel> model_;
+  // Views of the model, which does not change while the system lives.
+  const VehicleSimulationSpec& spec_;
+  const BeamDynamics* beam_;  // null for a rigid bridge
+  const Road& road_;          // what every wheel rolls on (reads beam_)
+  const int n_;
+  const Eigen::Index size_;
+  const std::size_t wheel_count_;
+  const std::vector<std::pair<std::size_t, std::size_t>>& rigid_wheels_;  // (vehicle, wheel) with rigid contact
+  const std::vector<double>& nodes_;
+  // State and workspace, per vehicle
   std::vector<std::unique_ptr<Vehicle>> vehicles_;
-  std::size_t wheel_count_ = 0;
+  // The static start's result
   Vector initial_;
-  Vector scales_;
-  std::vector<ProbeInfo> infos_;
   std::vector<MovingForce> static_loads_;
-  std::vector<double> nodes_;
   // Crossing window recorded from the node events.
   double first_on_ = -1.0, last_off_ = -1.0;
   bool static_phase_ = false;  // solving the initial statics: drive torques off
-  std::vector<std::pair<std::size_t, std::size_t>> rigid_wheels_;  // (vehicle, wheel) with rigid contact
   // Evaluation cache: the vehicles' workspaces hold the evaluation at (cached_t_, cached_y_).
   mutable bool cache_valid_ = false;
   mutable double cached_t_ = 0.0;

@@ -1,0 +1,134 @@
+// VehicleBridgeModel: the spec checked, the beam and road built, each vehicle's model with its
+// wheel locks and initial partition, the layout of y, the tolerance scales and the probes.
+
+#include "vbi/simulate/vehicle_bridge_model.hpp"
+
+#include "vehicle_internal.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "vbi/mbd/kinematics.hpp"
+
+namespace vbi {
+
+using namespace vehicle_detail;
+
+VehicleBridgeModel::~VehicleBridgeModel() = default;
+
+VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec_(spec) {
+  check_spec(spec_);
+  total_weight_N_ = total_weight(spec_);
+  if (!spec_.rigid_bridge) {
+    beam_ = std::make_unique<BeamDynamics>(spec_.beam, spec_.reduction, beam_probe_list(spec_.probes), total_weight_N_);
+    n_ = beam_->n();
+    nodes_ = spec_.beam.node_x();
+  }
+  road_ = std::make_unique<Road>(beam_.get(), spec_.beam.length_m(), spec_.road_profile);
+  Eigen::Index offset = 2 * n_;
+  vehicles_.reserve(spec_.vehicles.size());
+  for (const VehicleSpec& vs : spec_.vehicles) {
+    vehicles_.push_back(build_vehicle(vs, offset));
+    offset += 2 * vehicles_.back().ni;
+  }
+  size_ = offset;
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    for (std::size_t i = 0; i < vehicles_[k].wheels.size(); ++i) {
+      if (vehicles_[k].wheels[i].law == ContactLaw::Rigid) rigid_wheels_.emplace_back(k, i);
+    }
+  }
+  if (!rigid_wheels_.empty() && spec_.integrator.method == IntegrationMethod::Bdf &&
+      spec_.integrator.linear == LinearSolverKind::SystemProvided) {
+    throw std::invalid_argument(
+        "rigid wheel contact couples the wheel forces algebraically, which vbi's structured Newton solve does not "
+        "model: use integrator.linear = \"dense\" with BDF, or the Adams method");
+  }
+  event_count_ = static_cast<int>(3 * wheel_count_);
+  for (const VehicleModel& v : vehicles_) {
+    for (const WheelSpec& w : v.wheels) event_count_ += w.traction == WheelTraction::FreeRolling ? 0 : 2;
+  }
+  set_tolerance_scales();
+  set_probe_infos();
+}
+
+VehicleModel VehicleBridgeModel::build_vehicle(const VehicleSpec& vs, Eigen::Index offset) {
+  VehicleModel v;
+  v.name = vs.name;
+  v.model = vs.model;
+  v.wheels = vs.wheels;
+  v.first_wheel = wheel_count_;
+  wheel_count_ += vs.wheels.size();
+  v.static_start = vs.static_start;
+  v.newton = vs.newton;
+  v.repartition = vs.repartition;
+  v.rank_threshold = vs.rank_threshold;
+  for (const WheelSpec& w : v.wheels) {
+    if (w.traction != WheelTraction::Locked) continue;
+    const double angle = vs.initial.q[mbd::coordinate_index(w.body, mbd::Coordinate::Phi)] -
+                         vs.initial.q[mbd::coordinate_index(w.mount, mbd::Coordinate::Phi)];
+    v.model.constraints.emplace_back(
+        mbd::RelativeAngleConstraint{w.name + " lock", w.body, mbd::Vec2::Zero(), w.mount, mbd::Vec2::Zero(), angle});
+  }
+  mbd::validate(v.model);
+  v.initial = vs.initial;
+  mbd::check_coordinate_size(v.model, v.initial.q, "initial.q", "VehicleBridgeSystem");
+  v.initial.qd = Eigen::VectorXd::Zero(v.initial.q.size());
+  mbd::project_initial_conditions(v.model, 0.0, v.initial, v.newton);
+  const Eigen::MatrixXd phi_q = mbd::constraint_jacobian(v.model, v.initial.q, 0.0);
+  v.initial_partition = mbd::choose_partition(v.model, phi_q, v.rank_threshold);
+  if (vs.initial_partition) {
+    mbd::validate(v.model, *vs.initial_partition);
+    if (!(mbd::pivot_ratio(phi_q, vs.initial_partition->dependent) > v.rank_threshold)) {
+      throw std::invalid_argument(fmt::format("vehicle '{}': the given initial partition ({}) has a singular "
+                                              "dependent block at t = 0",
+                                              vs.name, mbd::describe(v.model, *vs.initial_partition)));
+    }
+    v.initial_partition = *vs.initial_partition;
+  }
+  v.ni = static_cast<Eigen::Index>(v.initial_partition.independent.size());
+  v.offset = offset;
+  v.rigid_static_N_per_m = vehicle_load(v.model) / static_cast<double>(v.wheels.size()) / rigid_static_overlap_m;
+  return v;
+}
+
+void VehicleBridgeModel::set_tolerance_scales() {
+  const double length_scale = beam_ ? beam_->deflection_scale_m() : 1e-3;
+  const double rate_scale = length_scale * (beam_ ? beam_->omega1_rad_per_s() : 10.0);
+  scales_.resize(size_);
+  if (beam_) scales_.head(2 * n_) = beam_->scales();
+  for (const VehicleModel& v : vehicles_) {
+    scales_.segment(v.offset, v.ni).setConstant(length_scale);
+    scales_.segment(v.offset + v.ni, v.ni).setConstant(rate_scale);
+  }
+}
+
+void VehicleBridgeModel::set_probe_infos() {
+  for (const VehicleProbe& p : spec_.probes) {
+    ProbeInfo info;
+    info.probe = p.beam;
+    switch (p.kind) {
+      case VehicleProbeKind::Beam:
+        info.quantity = vbi::to_string(p.beam.quantity);
+        info.unit = vbi::unit_of(p.beam.quantity);
+        info.needs_second_derivative = p.beam.quantity == ProbeQuantity::Acceleration;
+        info.deflection = p.beam.quantity == ProbeQuantity::Deflection;
+        break;
+      case VehicleProbeKind::Body:
+        info.quantity = vbi::to_string(p.body.quantity);
+        info.unit = vbi::unit_of(p.body.quantity);
+        info.probe.x_m = std::nan("");
+        break;
+      case VehicleProbeKind::Wheel:
+        info.quantity = to_string(p.wheel_quantity);
+        info.unit = unit_of(p.wheel_quantity);
+        info.probe.x_m = std::nan("");
+        break;
+    }
+    if (p.vehicle >= vehicles_.size()) throw std::invalid_argument(fmt::format("probe '{}': no vehicle {}", p.beam.name, p.vehicle));
+    infos_.push_back(info);
+  }
+}
+
+}  // namespace vbi
