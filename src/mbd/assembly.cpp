@@ -23,10 +23,9 @@ double inf_norm(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.lpNor
       t, residual);
 }
 
-Eigen::MatrixXd columns(const Eigen::MatrixXd& a, const std::vector<Eigen::Index>& cols) {
-  Eigen::MatrixXd out(a.rows(), static_cast<Eigen::Index>(cols.size()));
+void columns(const Eigen::MatrixXd& a, const std::vector<Eigen::Index>& cols, Eigen::MatrixXd& out) {
+  out.resize(a.rows(), static_cast<Eigen::Index>(cols.size()));
   for (std::size_t k = 0; k < cols.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = a.col(cols[k]);
-  return out;
 }
 
 void check_options(const NewtonOptions& options, const char* where) {
@@ -73,54 +72,75 @@ ProjectionReport project_initial_conditions(const Model& model, double t, State&
 NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
                                        const NewtonOptions& options) {
   check_coordinate_size(model, q, "q", "solve_dependent_positions");
+  ConstraintWorkspace work;
+  Eigen::VectorXd iterate = q;
+  const NewtonReport report = solve_dependent_positions(model, partition, t, iterate, options, work);
+  q = iterate;
+  return report;
+}
+
+NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
+                                       const NewtonOptions& options, ConstraintWorkspace& work) {
+  check_coordinate_size(model, q, "q", "solve_dependent_positions");
   const Eigen::Index m = constraint_count(model);
   if (m == 0) return {};
-  Eigen::VectorXd work = q;
-  Eigen::VectorXd phi = constraint_residual(model, work, t);
-  Eigen::MatrixXd jac(m, coordinate_count(model));
+  work.residual.resize(m);
+  constraint_residual(model, q, t, work.residual);
+  work.jacobian.resize(m, coordinate_count(model));
   int iterations = 0;
-  while (!(inf_norm(phi) <= options.tolerance)) {
-    if (iterations == options.max_iterations || !phi.allFinite()) {
-      fail_to_converge(model, "solve_dependent_positions", t, phi, iterations, options);
+  while (!(inf_norm(work.residual) <= options.tolerance)) {
+    if (iterations == options.max_iterations || !work.residual.allFinite()) {
+      fail_to_converge(model, "solve_dependent_positions", t, work.residual, iterations, options);
     }
-    constraint_jacobian(model, work, t, jac);
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(columns(jac, partition.dependent));
-    if (!lu.isInvertible()) {
+    constraint_jacobian(model, q, t, work.jacobian);
+    columns(work.jacobian, partition.dependent, work.dependent_block);
+    work.lu.compute(work.dependent_block);
+    if (!work.lu.isInvertible()) {
       throw ConstraintSolveError(
           fmt::format("solve_dependent_positions: dependent block Phi_qd is singular at t = {:.9g} s "
                       "(rank {} < {}) for partition {}",
-                      t, lu.rank(), m, describe(model, partition)),
-          t, inf_norm(phi));
+                      t, work.lu.rank(), m, describe(model, partition)),
+          t, inf_norm(work.residual));
     }
-    const Eigen::VectorXd step = lu.solve(-phi);
+    work.step = work.lu.solve(-work.residual);
     for (std::size_t k = 0; k < partition.dependent.size(); ++k) {
-      work[partition.dependent[k]] += step[static_cast<Eigen::Index>(k)];
+      q[partition.dependent[k]] += work.step[static_cast<Eigen::Index>(k)];
     }
-    constraint_residual(model, work, t, phi);
+    constraint_residual(model, q, t, work.residual);
     ++iterations;
   }
-  q = work;
-  return {iterations, inf_norm(phi)};
+  return {iterations, inf_norm(work.residual)};
 }
 
 void solve_dependent_velocities(const Model& model, const Partition& partition, double t, const ConstVecRef& q,
                                 VecRef qd) {
+  ConstraintWorkspace work;
+  solve_dependent_velocities(model, partition, t, q, qd, work);
+}
+
+void solve_dependent_velocities(const Model& model, const Partition& partition, double t, const ConstVecRef& q,
+                                VecRef qd, ConstraintWorkspace& work) {
   check_coordinate_size(model, qd, "qd", "solve_dependent_velocities");
   const Eigen::Index m = constraint_count(model);
   if (m == 0) return;
-  const Eigen::MatrixXd jac = constraint_jacobian(model, q, t);
-  Eigen::VectorXd independent_only = qd;
-  for (Eigen::Index k : partition.dependent) independent_only[k] = 0.0;
-  const Eigen::VectorXd rhs = -(constraint_time_derivative(model, q, t) + jac * independent_only);
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(columns(jac, partition.dependent));
-  if (!lu.isInvertible()) {
+  work.jacobian.resize(m, coordinate_count(model));
+  constraint_jacobian(model, q, t, work.jacobian);
+  work.rates = qd;  // the independent rates only
+  for (Eigen::Index k : partition.dependent) work.rates[k] = 0.0;
+  work.rhs.resize(m);
+  constraint_time_derivative(model, q, t, work.rhs);
+  work.product.noalias() = work.jacobian * work.rates;
+  work.rhs = -(work.rhs + work.product);
+  columns(work.jacobian, partition.dependent, work.dependent_block);
+  work.lu.compute(work.dependent_block);
+  if (!work.lu.isInvertible()) {
     throw ConstraintSolveError(fmt::format("solve_dependent_velocities: dependent block Phi_qd is singular at "
                                            "t = {:.9g} s for partition {}",
                                            t, describe(model, partition)),
                                t, 0.0);
   }
-  const Eigen::VectorXd dependent_rates = lu.solve(rhs);
-  scatter(dependent_rates, partition.dependent, qd);
+  work.step = work.lu.solve(work.rhs);
+  scatter(work.step, partition.dependent, qd);
 }
 
 }  // namespace vbi::mbd

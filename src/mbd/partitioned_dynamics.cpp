@@ -33,19 +33,22 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
                                  "partition has {} independent coordinates",
                                  qi.size(), qdi.size(), ni));
   }
-  Eigen::VectorXd q = state_.q;  // dependent entries: the warm start
+  Eigen::VectorXd& q = q_work_;
+  q = state_.q;  // dependent entries: the warm start
   if (extrapolate_ && has_last_ && t != t_last_) {
     for (const Eigen::Index k : partition_.dependent) q[k] += state_.qd[k] * (t - t_last_);
   }
   scatter(qi, partition_.independent, q);
-  const NewtonReport report = solve_dependent_positions(model_, partition_, t, q, newton_);
-  max_newton_iterations_ = std::max(max_newton_iterations_, report.iterations);
-  state_.q = q;
   augmented_.valid = false;
+  jacobian_current_ = false;  // work_.jacobian no longer matches state_.q
+  const NewtonReport report = solve_dependent_positions(model_, partition_, t, q, newton_, work_);
+  max_newton_iterations_ = std::max(max_newton_iterations_, report.iterations);
+  state_.q.swap(q);
   t_last_ = t;
-  has_last_ = true;
   scatter(qdi, partition_.independent, state_.qd);
-  solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd);
+  has_last_ = true;
+  solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_);
+  jacobian_current_ = true;
   return report;
 }
 
@@ -59,10 +62,15 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
     a.rhs.resize(n + m);
     a.kkt.topLeftCorner(n, n).diagonal() = mass_diagonal(model_);
     if (m > 0) {
-      a.phi_q.resize(m, n);
-      constraint_jacobian(model_, state_.q, t, a.phi_q);
-      a.kkt.bottomLeftCorner(m, n) = a.phi_q;
-      a.kkt.topRightCorner(n, m) = a.phi_q.transpose();
+      // Phi_q of the velocity solve when it was at this configuration and time.
+      const bool current = jacobian_current_ && t == t_last_;
+      if (!current) {
+        a.phi_q.resize(m, n);
+        constraint_jacobian(model_, state_.q, t, a.phi_q);
+      }
+      const Eigen::MatrixXd& phi_q = current ? work_.jacobian : a.phi_q;
+      a.kkt.bottomLeftCorner(m, n) = phi_q;
+      a.kkt.topRightCorner(n, m) = phi_q.transpose();
       acceleration_rhs(model_, state_.q, state_.qd, t, a.rhs.tail(m));
     }
     a.lu.compute(a.kkt);
@@ -78,7 +86,9 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
   }
   qdd_ = a.x.head(n);
   lambda_ = a.x.tail(m);
-  qddi = gather(qdd_, partition_.independent);
+  for (std::size_t k = 0; k < partition_.independent.size(); ++k) {
+    qddi[static_cast<Eigen::Index>(k)] = qdd_[partition_.independent[k]];
+  }
 }
 
 void PartitionedDynamics::evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi,

@@ -32,14 +32,17 @@ const RunControl& checked(const RunControl& control) {
 
 void ChatterGuard::record(double t, double h) {
   recent_.push_back(t);
-  if (recent_.size() > static_cast<std::size_t>(events_)) recent_.erase(recent_.begin());
-  if (recent_.size() == static_cast<std::size_t>(events_) && recent_.back() - recent_.front() < 1e-6 * t_end_) {
+  if (recent_.size() > windows_.back().events) recent_.pop_front();
+  for (const Window& w : windows_) {
+    if (recent_.size() < w.events) continue;
+    const double span = t - recent_[recent_.size() - w.events];
+    if (span >= w.fraction_of_t_end * t_end_) continue;
     throw RunGuardError(fmt::format(
         "contact events chatter: {} events within {:.3g} s up to t = {:.9g} s (step h = {:.3g} s): the contact "
         "is too stiff for this integrator or not resolved by its tolerances — try integrator.method = \"bdf\", "
         "tighter tolerances (atol times the deflection scale must be well below the contact overlap, "
         "~1e-5 m for a steel wheel), contact damping, or a smaller Hertz stiffness",
-        events_, recent_.back() - recent_.front(), t, h));
+        w.events, span, t, h));
   }
 }
 

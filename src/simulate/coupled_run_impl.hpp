@@ -2,8 +2,10 @@
 // The insides of vbi::CoupledRun (vbi/simulate/coupled_run.hpp): the run loop's state and the
 // pieces of one step. Private to simulate.
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,13 +31,19 @@ class ChatterGuard {
  public:
   explicit ChatterGuard(double t_end_s) : t_end_(t_end_s) {}
   /// Records an event at t; throws RunGuardError when they chatter (`h`: the last step, for the
-  /// message).
+  /// message): 200 events within 1e-6 of t_end (ever closer: the run stalls), or 1000 within
+  /// 1e-2 of it (micro-bounces: the run would need ~1e5 restarts). A wheel that hops on a rough
+  /// road or leaves the bridge makes a few events per 1e-2 of a run.
   void record(double t, double h);
 
  private:
-  static constexpr int events_ = 200;
+  struct Window {
+    std::size_t events;
+    double fraction_of_t_end;
+  };
+  static constexpr std::array<Window, 2> windows_{{{200, 1e-6}, {1000, 1e-2}}};
   double t_end_;
-  std::vector<double> recent_;
+  std::deque<double> recent_;
 };
 
 /// What the integrator's error test spent most on: the five states with the largest share of

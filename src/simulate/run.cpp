@@ -6,6 +6,7 @@
 
 #include "vbi/simulate/coupled_run.hpp"
 #include "vbi/simulate/exact_moving_load.hpp"
+#include "vbi/simulate/moving_mass_vehicle.hpp"
 #include "vbi/simulate/moving_load_system.hpp"
 #include "vbi/simulate/road.hpp"
 
@@ -28,15 +29,10 @@ RunSummary run_simulation(const SimulationSpec& spec, HistorySink* history, cons
   if (!(spec.t_end_s > 0.0)) throw std::invalid_argument("run: t_end must be > 0");
   if (!(spec.output_interval_s > 0.0)) throw std::invalid_argument("run: the output interval must be > 0");
   if (spec.integrator.method == IntegrationMethod::Exact) return run_exact(spec, history, stop, progress);
+  if (spec.load.kind != MovingSystemKind::Forces) return run_moving_mass(spec, history, stop, progress);
   const auto wall_start = std::chrono::steady_clock::now();
   MovingLoadSystem system(spec);
   RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
-  if (spec.load.kind != MovingSystemKind::Forces) {  // a mass rides the road's profile
-    const MovingPath& path = spec.load.path;
-    const double fastest = std::max(path.speed_m_per_s, path.velocity_m_per_s(spec.t_end_s));
-    control.integrator.max_step =
-        tighter_step_limit(control.integrator.max_step, profile_step_limit_s(spec.road_profile.get(), fastest));
-  }
   for (const Probe& p : spec.probes) {
     std::optional<double> s;
     if (p.quantity == ProbeQuantity::Deflection) {

@@ -27,8 +27,9 @@ fs::path fresh(const char* name) {
   return dir;
 }
 
-// K_H = 1e30 N/m^1.5 with the Adams method: the contact opens and closes ever faster
-// (each restart at order 1) instead of progressing; the run must stop and say so.
+// K_H = 1e30 N/m^1.5 with the Adams method: the mass micro-bounces (contacts of ~1e-11 s, about
+// 1e6 events per simulated second, each restart at order 1), so the run would need ~1e5
+// restarts; it must stop and say so.
 TEST(NumericalFailure, ChatteringStiffContactFailsWithAHintAndKeepsTheHistory) {
   const fs::path dir = fresh("chatter");
   std::string text = read(std::string(VBI_SOURCE_DIR) + "/cases/moving_mass_ss.toml");
@@ -40,7 +41,7 @@ TEST(NumericalFailure, ChatteringStiffContactFailsWithAHintAndKeepsTheHistory) {
   EXPECT_EQ(vbi("run " + (dir / "stiff.toml").string() + " -o " + (dir / "out").string()), 3);
   const std::string summary = read(dir / "out" / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("contact events chatter: 200 events within"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("contact events chatter: "), std::string::npos) << summary;
   EXPECT_NE(summary.find("try integrator.method = \\\"bdf\\\""), std::string::npos);
   // Chattering contact is cured by resolving it, never by loosening the tolerances.
   EXPECT_EQ(summary.find("looser tolerances"), std::string::npos) << summary;

@@ -6,7 +6,8 @@
 #include "simulate_fixtures.hpp"
 #include "vbi/simulate/coupled_run.hpp"
 #include "vbi/integrate/integrator.hpp"
-#include "vbi/simulate/moving_load_system.hpp"
+#include "vbi/simulate/moving_mass_vehicle.hpp"
+#include "vbi/simulate/vehicle_bridge_system.hpp"
 
 namespace vbi {
 namespace {
@@ -96,29 +97,31 @@ TEST(MovingMass, LiftOffOfContinuousContactIsDetectedAndLimitsTheValidResults) {
 // (2/5) K_H δ^{5/2} changes only by the work of the guidance that keeps the mass moving
 // along x on the sloped beam: dE/dt = F v ∂w/∂x(x_c). Integrated by the trapezoid rule over
 // the integrator's own steps; the balance must close to 1e-6 of the work scale P·w_static.
+// The mass is the one-wheel vehicle every moving-mass run uses: z is its wheel's lowest point.
 TEST(MovingMass, UndampedHertzRunConservesEnergyUpToTheGuidanceWork) {
   SimulationSpec spec = moving_mass(0.1, MovingSystemKind::MassHertz);
   spec.integrator.rtol = 1e-10;
   spec.integrator.atol = 1e-10;
   spec.load.path.start_m = 0.0;
-  MovingLoadSystem system(spec);
+  VehicleBridgeSystem system(moving_mass_vehicle(spec));
   const BeamModel& beam = spec.beam;
   const double m = spec.load.mass_kg, g = spec.load.gravity_m_per_s2, k = spec.load.hertz_N_per_m1_5;
   const int n = system.beam_coordinates();
   auto energy = [&](double t, const Vector& y) {
     const Eigen::VectorXd d = y.head(n), dv = y.segment(n, n);
-    const double z = y(2 * n), zv = y(2 * n + 1);
+    const mbd::Sample body = system.vehicle_sample(0, t, y, false);
+    const double z = body.q[1] - moving_mass_wheel_radius_m, zv = body.qd[1];
     const double x = spec.load.path.position_m(t);
-    const double surface = system.on_beam(x) ? beam.interpolate(x, d)(1) : 0.0;
+    const double surface = x >= 0.0 && x <= beam.length_m() ? beam.interpolate(x, d)(1) : 0.0;
     const double delta = std::max(0.0, surface - z);
     return 0.5 * dv.dot(beam.mass() * dv) + 0.5 * d.dot(beam.stiffness() * d) + 0.5 * m * zv * zv + m * g * z +
            0.4 * k * std::pow(delta, 2.5);
   };
   auto power = [&](double t, const Vector& y) {
     const double x = spec.load.path.position_m(t);
-    if (!system.on_beam(x)) return 0.0;
+    if (x < 0.0 || x > beam.length_m()) return 0.0;
     const double slope = beam.interpolate(x, y.head(n))(2);
-    return system.contact_force(t, y) * spec.load.path.velocity_m_per_s(t) * slope;
+    return system.wheels(0, t, y).front().normal_N * spec.load.path.velocity_m_per_s(t) * slope;
   };
   // The run loop itself (restarts where the mass crosses a node, enters or leaves the beam).
   const RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};

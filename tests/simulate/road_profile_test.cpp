@@ -73,8 +73,9 @@ TEST(RoadProfile, BumpSlopeAndCurvatureAreTheDerivativesOfItsHeight) {
 }
 
 // A mass in continuous contact on rigid ground is carried along the road's path z = r(x(t)):
-// its contact force is m (g + ẋ² r'' + ẍ r'), algebraically (no integration error), here on the
-// approach of the moving-mass case before it reaches the beam (constant speed: ẍ = 0).
+// its contact force is m (g + ẋ² r'' + ẍ r'), here on the approach of the moving-mass case
+// before it reaches the beam (constant speed: ẍ = 0). The mass is a one-wheel vehicle on a rigid
+// wheel: its height is integrated and held on the road by the constraint with Baumgarte terms.
 TEST(RoadProfile, ContinuousMassOverABumpPressesWithGravityPlusCentripetalAcceleration) {
   const auto bump = std::make_shared<SineFourthBump>(-4.5, 4.0, 0.01);
   BumpRun run;
@@ -93,9 +94,11 @@ TEST(RoadProfile, ContinuousMassOverABumpPressesWithGravityPlusCentripetalAccele
     worst_height = std::max(worst_height, std::abs(row[zc] - p.height_m));
     least_force = std::min(least_force, row[fc]);
   }
-  // Rounding only: 1e-12 of the weight, and of the bump's height.
-  EXPECT_LT(worst_force, 1e-12 * m * g);
-  EXPECT_LT(worst_height, 1e-14);
+  // The height is integrated at rtol 1e-8 of |y| ≈ R + h = 11 mm: ~1e-10 m a step (measured
+  // 4.8e-10 m; bound 1e-9 m). The Baumgarte terms m (2a ė + a² e), a = 100/s, turn that drift
+  // into force: 349 kg × 1e4/s² × 1e-9 m = 3.5e-3 N, 1e-6 of the weight (measured 2.6e-7).
+  EXPECT_LT(worst_height, 1e-9);
+  EXPECT_LT(worst_force, 1e-6 * m * g);
   // The crest's r'' = −4 h k² (1 − 5 φ² near it, φ = k Δx) is sampled within Δx = v · 0.5 ms =
   // 5.1 mm: the least force is within 5 (k Δx)² = 8e-5 of the bump's part m v² 4 h k² of it.
   const double dynamic = m * v * v * std::abs(bump->least_curvature_per_m());

@@ -28,7 +28,8 @@ WheelSpec wheel_on(mbd::BodyIndex body, double radius, ContactLaw law = ContactL
   return w;
 }
 
-// The Hertz moving mass of MovingLoadSystem on the Table 1 beam, entering from rigid ground.
+// The Hertz moving mass on the Table 1 beam, entering from rigid ground (run_simulation runs it as
+// the one-wheel vehicle of moving_mass_vehicle.hpp: one body, its x driven along the path).
 SimulationSpec hertz_mass(double alpha, double start) {
   SimulationSpec s = testing::moving_force(4, alpha);
   s.load.kind = MovingSystemKind::MassHertz;
@@ -98,8 +99,9 @@ TEST(VehicleLimits, RigidSuspensionOnOneWheelReproducesTheHertzMovingMass) {
 
 // The same cart on a rigid wheel (contact = rigid: the wheel centre stays R above the deflected
 // beam, the normal force is a Lagrange multiplier of the coupled beam–vehicle accelerations) is
-// the moving mass in continuous contact of MovingLoadSystem (which moves the mass's inertia into
-// the beam's mass matrix): two formulations of the same equations. Adams at rtol = atol = 1e-10.
+// the moving mass in continuous contact (one body whose x is driven along the path, on a rigid
+// wheel): two models of the same physics (two bodies and a free x against one body and a
+// driving constraint). Adams at rtol = atol = 1e-10.
 TEST(VehicleLimits, CartOnARigidWheelReproducesTheMovingMassInContinuousContact) {
   for (double alpha : {0.1, 0.5}) {
     SimulationSpec mass = hertz_mass(alpha, -0.05);

@@ -10,6 +10,8 @@
 
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 #include "vbi/mbd/partition.hpp"
 
 namespace vbi::mbd {
@@ -48,12 +50,26 @@ struct ProjectionReport {
 ProjectionReport project_initial_conditions(const Model& model, double t, State& state,
                                             const NewtonOptions& options);
 
+/// The work arrays of the two solves below, kept between calls so that a run's right-hand
+/// side does not allocate (sized on first use). After solve_dependent_velocities, `jacobian`
+/// holds Phi_q at the q and t it was given.
+struct ConstraintWorkspace {
+  Eigen::MatrixXd jacobian, dependent_block;
+  Eigen::VectorXd residual, rates, product, rhs, step;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu;
+};
+
 /// Solves Phi = 0 for the dependent entries of q in place (step 5). Commits q only on success.
 NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
                                        const NewtonOptions& options);
+/// The same, with the caller's work arrays; q holds the last iterate when it throws.
+NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
+                                       const NewtonOptions& options, ConstraintWorkspace& work);
 
 /// Overwrites the dependent entries of qd from the velocity equation, at a q with Phi(q) = 0.
 void solve_dependent_velocities(const Model& model, const Partition& partition, double t,
                                 const ConstVecRef& q, VecRef qd);
+void solve_dependent_velocities(const Model& model, const Partition& partition, double t,
+                                const ConstVecRef& q, VecRef qd, ConstraintWorkspace& work);
 
 }  // namespace vbi::mbd

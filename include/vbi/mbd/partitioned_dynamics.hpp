@@ -80,8 +80,12 @@ class PartitionedDynamics {
     Eigen::VectorXd rhs, x;
   };
   Augmented augmented_;
+  // Work arrays of the configuration solve (its Jacobian is Phi_q at (state_.q, t_last_)).
+  ConstraintWorkspace work_;
+  Eigen::VectorXd q_work_;
   double t_last_ = 0.0;
   bool has_last_ = false;
+  bool jacobian_current_ = false;
   bool extrapolate_ = false;
 };
 

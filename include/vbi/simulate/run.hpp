@@ -130,7 +130,8 @@ struct RunProgress {
 [[nodiscard]] RunSummary run_coupled(CoupledSystem& system, const RunControl& control, HistorySink* history,
                                      const std::atomic<bool>* stop = nullptr, const RunProgress& progress = {});
 
-/// A moving load or mass (MovingLoadSystem) run to spec.t_end_s through run_coupled.
+/// A moving load (MovingLoadSystem, or the exact modal solution) or a moving mass (a one-wheel
+/// vehicle: moving_mass_vehicle.hpp) run to spec.t_end_s.
 [[nodiscard]] RunSummary run_simulation(const SimulationSpec& spec, HistorySink* history,
                                         const std::atomic<bool>* stop = nullptr, const RunProgress& progress = {});
 
