@@ -179,11 +179,33 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
   cached_t_ = t;
   cached_y_ = y;
   cache_valid_ = true;
+  contacts_valid_ = true;
 }
 
 void VehicleBridgeSystem::ensure(double t, const Vector& y) const {
   if (cache_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
   evaluate(t, y, nullptr);
+}
+
+void VehicleBridgeSystem::ensure_contacts(double t, const Vector& y) const {
+  if ((cache_valid_ || contacts_valid_) && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
+  if (!rigid_wheels_.empty()) {
+    evaluate(t, y, nullptr);
+    return;
+  }
+  const auto d = y.head(n_);
+  const auto dv = y.segment(n_, n_);
+  for (const auto& vp : vehicles_) {
+    Vehicle& v = *vp;
+    configure(v, t, y.segment(v.offset, 2 * v.ni));
+    kinematics(v);
+    for (std::size_t i = 0; i < v.wheels.size(); ++i) surface(d, dv, v.first_wheel + i, v.contact[i]);
+    contact_forces(v);
+  }
+  cached_t_ = t;
+  cached_y_ = y;
+  cache_valid_ = false;
+  contacts_valid_ = true;
 }
 
 void VehicleBridgeSystem::rhs(double t, const ConstVectorRef& y, VectorRef ydot) {
@@ -206,7 +228,7 @@ Eigen::VectorXd VehicleBridgeSystem::pack(const Vehicle& v) const {
 // ---- events, probes, partition ------------------------------------------------------------
 
 void VehicleBridgeSystem::set_brackets(double t, const Vector& y) {
-  ensure(t, y);
+  ensure_contacts(t, y);
   for (auto& v : vehicles_) {
     for (std::size_t i = 0; i < v->wheels.size(); ++i) {
       const double x = v->contact[i].x_m;
@@ -216,7 +238,7 @@ void VehicleBridgeSystem::set_brackets(double t, const Vector& y) {
 }
 
 void VehicleBridgeSystem::events(double t, const ConstVectorRef& y, VectorRef g) {
-  ensure(t, y);
+  ensure_contacts(t, y);
   const bool nodes = beam_ && spec_.restart_at_nodes;
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Index e = 0;
@@ -243,7 +265,7 @@ void VehicleBridgeSystem::events(double t, const ConstVectorRef& y, VectorRef g)
 }
 
 void VehicleBridgeSystem::on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) {
-  ensure(t, y);
+  ensure_contacts(t, y);
   std::size_t e = 0;
   for (const auto& v : vehicles_) {
     for (std::size_t i = 0; i < v->wheels.size(); ++i, e += 3) {
@@ -288,7 +310,7 @@ void VehicleBridgeSystem::on_event(double t, Vector& y, const std::vector<int>& 
 
 bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
   bool changed = false;
-  ensure(t, y);  // the run loop has evaluated the accepted state already: usually a cache hit
+  ensure_contacts(t, y);  // the root functions have seen the accepted state: usually a cache hit
   for (auto& vp : vehicles_) {
     Vehicle& v = *vp;
     const mbd::PartitionCheck check =
@@ -301,7 +323,7 @@ bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
     ++summary.repartitions;
     changed = true;
   }
-  cache_valid_ = false;
+  invalidate_cache();
   return changed;
 }
 
@@ -322,7 +344,7 @@ bool VehicleBridgeSystem::recover(double t, Vector& y, RunSummary& summary) {
   } catch (const std::exception&) {
     changed = false;
   }
-  cache_valid_ = false;
+  invalidate_cache();
   return changed;
 }
 
@@ -378,12 +400,12 @@ bool VehicleBridgeSystem::snapshot(double t, const Vector& y, Snapshot& out) con
 }
 
 double VehicleBridgeSystem::position_m(double t, const Vector& y) const {
-  ensure(t, y);
+  ensure_contacts(t, y);
   return vehicles_.front()->contact.front().x_m;
 }
 
 bool VehicleBridgeSystem::loaded(double t, const Vector& y) const {
-  ensure(t, y);
+  ensure_contacts(t, y);
   for (const auto& v : vehicles_) {
     for (const WheelContact& c : v->contact) {
       if (c.on_beam) return true;
@@ -393,7 +415,7 @@ bool VehicleBridgeSystem::loaded(double t, const Vector& y) const {
 }
 
 std::optional<double> VehicleBridgeSystem::watched_contact_force(double t, const Vector& y) const {
-  ensure(t, y);
+  ensure_contacts(t, y);
   double least = std::numeric_limits<double>::infinity();
   for (const auto& v : vehicles_) {
     for (const WheelContact& c : v->contact) least = std::min(least, c.normal_N);
@@ -418,7 +440,14 @@ mbd::Sample VehicleBridgeSystem::vehicle_sample(std::size_t k, double t, const V
 }
 
 double VehicleBridgeSystem::body_probe(std::size_t k, const MechanismProbe& probe, double t, const Vector& y) const {
-  ensure(t, y);
+  using Q = MechanismQuantity;
+  const Q q = probe.quantity;
+  const bool kinematic = q == Q::X || q == Q::Y || q == Q::Phi || q == Q::Vx || q == Q::Vy || q == Q::Omega;
+  if (kinematic) {
+    ensure_contacts(t, y);  // (qdd and lambda below are then stale, and not read)
+  } else {
+    ensure(t, y);
+  }
   const Vehicle& v = *vehicles_.at(k);
   // The sample is reused (no allocation once sized); residuals only when the probe asks.
   mbd::Sample& s = work_sample_;
@@ -435,7 +464,7 @@ double VehicleBridgeSystem::body_probe(std::size_t k, const MechanismProbe& prob
 }
 
 const std::vector<WheelContact>& VehicleBridgeSystem::wheels(std::size_t k, double t, const Vector& y) const {
-  ensure(t, y);
+  ensure_contacts(t, y);
   return vehicles_.at(k)->contact;
 }
 
@@ -446,7 +475,7 @@ double VehicleBridgeSystem::probe(std::size_t index, double t, const Vector& y, 
       if (!beam_) return 0.0;
       work_loads_.clear();
       if (beam_->probe_corrected(index)) {
-        ensure(t, y);
+        ensure_contacts(t, y);
         for (const auto& v : vehicles_) {
           for (const WheelContact& c : v->contact) work_loads_.push_back({c.x_m, -c.tangential_N, -c.normal_N});
         }
@@ -456,7 +485,7 @@ double VehicleBridgeSystem::probe(std::size_t index, double t, const Vector& y, 
     case VehicleProbeKind::Body:
       return body_probe(p.vehicle, p.body, t, y);
     case VehicleProbeKind::Wheel: {
-      ensure(t, y);
+      ensure_contacts(t, y);
       const WheelContact& c = vehicles_[p.vehicle]->contact.at(p.wheel);
       switch (p.wheel_quantity) {
         case WheelQuantity::ContactForce: return c.normal_N;
@@ -494,7 +523,7 @@ bool VehicleBridgeSystem::probe_rate(std::size_t index, double t, const Vector& 
     }
     case VehicleProbeKind::Wheel:
       if (p.wheel_quantity != WheelQuantity::ContactX) return false;
-      ensure(t, y);
+      ensure_contacts(t, y);
       rate = vehicles_[p.vehicle]->contact.at(p.wheel).vx;
       return true;
   }
@@ -502,7 +531,7 @@ bool VehicleBridgeSystem::probe_rate(std::size_t index, double t, const Vector& 
 }
 
 double VehicleBridgeSystem::mechanical_energy(double t, const Vector& y) const {
-  ensure(t, y);
+  ensure_contacts(t, y);
   double e = beam_ ? beam_->energy(y.head(n_), y.segment(n_, n_)) : 0.0;
   for (const auto& v : vehicles_) {
     e += mbd::kinetic_energy(v->model, v->dynamics->qd()) + mbd::potential_energy(v->model, v->dynamics->q());

@@ -90,7 +90,7 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
     a.col(c) = (zd - zdot) / sigma;
     cz.col(c) = (f - f0) / sigma;
   }
-  cache_valid_ = false;
+  invalidate_cache();
 }
 
 

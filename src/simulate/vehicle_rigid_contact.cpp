@@ -167,7 +167,7 @@ Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y) const {
     const Eigen::VectorXd jump = coupling.vehicle[k] * impulse;
     y.segment(v.offset + v.ni, v.ni) += mbd::gather(jump, v.dynamics->partition().independent);
   }
-  cache_valid_ = false;
+  invalidate_cache();
   return impulse;  // (not const above: returned by move)
 }
 

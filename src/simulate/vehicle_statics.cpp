@@ -247,7 +247,7 @@ void VehicleBridgeSystem::lower_onto_road(Vector& y) {
       y.segment(v.offset, v.ni) = mbd::gather(v.dynamics->q(), v.dynamics->partition().independent);
     }
   }
-  cache_valid_ = false;
+  invalidate_cache();
 }
 
 void VehicleBridgeSystem::solve_static_equilibrium(Vector& y) {
@@ -333,10 +333,10 @@ void VehicleBridgeSystem::solve_static_start() {
   }
 
   // The static wheel loads (the moving-load model of the same axles), at rest.
-  cache_valid_ = false;
+  invalidate_cache();
   ensure(0.0, y);
   static_phase_ = false;
-  cache_valid_ = false;
+  invalidate_cache();
   const double x_ref = vehicles_.front()->contact.front().x_m;
   for (const auto& v : vehicles_) {
     for (const WheelContact& c : v->contact) static_loads_.push_back({c.x_m - x_ref, c.normal_N});
@@ -344,7 +344,7 @@ void VehicleBridgeSystem::solve_static_start() {
 
   drive_off(y);
   initial_ = y;
-  cache_valid_ = false;
+  invalidate_cache();
   set_brackets(0.0, initial_);
   for (const auto& v : vehicles_) {
     for (const WheelContact& c : v->contact) {

@@ -128,7 +128,16 @@ class VehicleBridgeSystem final : public CoupledSystem {
  private:
   struct Vehicle;
   void evaluate(double t, const ConstVectorRef& y, Vector* ydot) const;
+  // What an evaluation at (t, y) leaves in the vehicles' workspaces: ensure() everything (the
+  // accelerations too), ensure_contacts() the configurations and the compliant wheels' contact
+  // values only (events, positions and forces of probes, the partition check: no augmented solve
+  // and no beam forces; with rigid wheels, whose forces come from the coupled solve, it is ensure()).
   void ensure(double t, const Vector& y) const;
+  void ensure_contacts(double t, const Vector& y) const;
+  void invalidate_cache() const {
+    cache_valid_ = false;
+    contacts_valid_ = false;
+  }
   void configure(Vehicle& v, double t, const ConstVectorRef& z) const;
   void kinematics(Vehicle& v) const;
   void surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index, WheelContact& c) const;
@@ -187,6 +196,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   bool static_phase_ = false;  // solving the initial statics: drive torques off
   // Evaluation cache: the vehicles' workspaces hold the evaluation at (cached_t_, cached_y_).
   mutable bool cache_valid_ = false;
+  mutable bool contacts_valid_ = false;  // configurations and contact values only
   mutable double cached_t_ = 0.0;
   mutable Vector cached_y_;
   mutable std::vector<BeamDynamics::Shape> shapes_;  // per wheel (global index)
