@@ -12,7 +12,7 @@ add_executable(vbi_cli vbi/main.cpp vbi/commands.cpp vbi/mechanism_command.cpp v
   vbi/sweep_command.cpp vbi/sweep_plan.cpp vbi/rail_command.cpp ${vbi_templates_cpp})
 target_include_directories(vbi_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vbi)
 set_target_properties(vbi_cli PROPERTIES OUTPUT_NAME vbi RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(vbi_cli PRIVATE vbi::vbi vbi_warnings CLI11::CLI11 fmt::fmt)
+target_link_libraries(vbi_cli PRIVATE vbi::vbi vbi_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 # vbi plot runs scripts/vbi-plot (matplotlib) with this Python; installed trees find the
 # script in share/vbi next to bin (cmake/vbiInstall.cmake), build trees in the source tree.

@@ -39,3 +39,5 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS
 
 find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
+# Header-only; it writes every JSON file (summary.json) and reads them in the tests.
+find_package(nlohmann_json 3 REQUIRED CONFIG)

@@ -14,7 +14,8 @@ target_link_libraries(vbi
           SUNDIALS::cvode SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu
           SUNDIALS::sunnonlinsolnewton SUNDIALS::sunnonlinsolfixedpoint
-          SuiteSparse::CHOLMOD SuiteSparse::KLU tomlplusplus::tomlplusplus fmt::fmt)
+          SuiteSparse::CHOLMOD SuiteSparse::KLU tomlplusplus::tomlplusplus fmt::fmt
+          nlohmann_json::nlohmann_json)
 set_target_properties(vbi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   POSITION_INDEPENDENT_CODE ON)
 # Start-up cost of every vbi process (a sweep point is a few hundred microseconds, so it shows):

@@ -16,7 +16,8 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
     continue()
   endif()
   add_executable(vbi_${room}_tests ${room_sources})
-  target_link_libraries(vbi_${room}_tests PRIVATE vbi::vbi vbi_warnings GTest::gtest_main fmt::fmt)
+  target_link_libraries(vbi_${room}_tests PRIVATE vbi::vbi vbi_warnings GTest::gtest_main fmt::fmt
+    nlohmann_json::nlohmann_json)
   target_compile_definitions(vbi_${room}_tests PRIVATE
     VBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VBI_CLI="$<TARGET_FILE:vbi_cli>")
   if(TARGET vbi_cli)

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
@@ -40,20 +41,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
 std::string csv_num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "nan"; }
-std::string json_str(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      q += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-      continue;
-    }
-    q += c;
-  }
-  return q + "\"";
-}
+
+using Json = nlohmann::ordered_json;  // keys in the order they are set
 
 /// The coach length D that sets a train's resonance speeds f₁ D / i: the most common axle
 /// spacing period. For HSLM-A it is the table's D; for a file, the distance between the
@@ -281,6 +271,40 @@ double lm71_max(const RailSetup& s) {
   return m;
 }
 
+/// Per train: its peaks, the speeds they are at, its static deflection, φ_dyn and its failed runs.
+Json trains_json(const RailCheckSpec& r, const std::vector<TrainResult>& results) {
+  Json trains = Json::object();
+  for (std::size_t t = 0; t < results.size(); ++t) {
+    const TrainResult& x = results[t];
+    Json& j = trains[r.trains[t].name];
+    j["max_acc_m_per_s2"] = x.max_acc;
+    j["speed_at_max_acc_m_per_s"] = x.speed_at_max_acc;
+    j["max_defl_m"] = x.max_defl;
+    j["speed_at_max_defl_m_per_s"] = x.speed_at_max_defl;
+    j["static_defl_m"] = x.static_defl;
+    j["phi_dyn"] = x.phi_dyn;
+    j["runs_not_ok"] = x.failed;
+  }
+  return trains;
+}
+
+/// The static side: Φ₂, Φ₃, φ'' and α · LM71's deflection with them.
+Json static_json(const RailSetup& s) {
+  const RailCheckSpec& r = *s.spec.rail;
+  const double L = s.determinant_length_m;
+  Json j;
+  j["determinant_length_m"] = L;
+  j["Phi2"] = en1991_2_phi2(L);
+  j["Phi3"] = en1991_2_phi3(L);
+  j["phi_irregularity"] = en1991_2_phi_irregularity(L, s.frequencies_Hz[0], r.max_line_speed_m_per_s);
+  j["phi_irregularity_speed_m_per_s"] = r.max_line_speed_m_per_s;
+  j["lm71_alpha"] = r.lm71_alpha;
+  j["lm71_defl_m"] = lm71_max(s);
+  j["phi2_lm71_defl_m"] = en1991_2_phi2(L) * lm71_max(s);
+  j["phi3_lm71_defl_m"] = en1991_2_phi3(L) * lm71_max(s);
+  return j;
+}
+
 std::string rail_summary_json(const RailSetup& s, const std::vector<TrainResult>& results, double wall_s,
                               bool interrupted) {
   const RailCheckSpec& r = *s.spec.rail;
@@ -293,59 +317,37 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<TrainResult>
     if (results[t].max_acc > worst) worst = results[t].max_acc, worst_train = r.trains[t].name;
   }
   const bool complete = failed == 0 && !interrupted;
-  const std::string verdict = !complete ? "incomplete" : worst <= limit ? "pass" : "fail";
-  const double L = s.determinant_length_m;
-  const double f1 = s.frequencies_Hz[0];
-  std::string j = "{\n";
-  j += fmt::format("  \"vbi_version\": {},\n", json_str(version()));
-  j += fmt::format("  \"status\": {},\n", json_str(interrupted ? "interrupted" : failed ? "failed" : "ok"));
-  j += fmt::format("  \"case\": {{\"file\": {}, \"title\": {}, \"hash\": {}}},\n", json_str(s.spec.info.source_file),
-                   json_str(s.spec.info.title), json_str(s.spec.info.content_hash));
-  j += "  \"frequencies_Hz\": [";
-  for (std::size_t i = 0; i < s.frequencies_Hz.size() && i < 10; ++i) j += (i ? ", " : "") + num(s.frequencies_Hz[i]);
-  j += "],\n";
-  j += fmt::format("  \"acceleration_cutoff_Hz\": {},\n", num(s.cutoff_Hz));
-  j += fmt::format("  \"damping_ratio\": {},\n", num(s.damping_ratio));
-  j += fmt::format("  \"damping_source\": {},\n",
-                   json_str(r.bridge_type ? fmt::format("EN 1991-2 Table 6.6, {}, L = {:g} m{}", to_string(*r.bridge_type),
-                                                      s.span_for_damping_m, r.interaction_damping ? ", plus delta zeta" : "")
-                                        : std::string("[beam.damping]")));
-  j += fmt::format("  \"track\": {},\n", json_str(r.ballasted ? "ballasted" : "direct"));
-  j += fmt::format("  \"acceleration_limit_m_per_s2\": {},\n", num(limit));
-  j += fmt::format("  \"max_acc_m_per_s2\": {},\n", num(worst));
-  j += fmt::format("  \"governing_train\": {},\n", json_str(worst_train));
-  j += fmt::format("  \"verdict\": {},\n", json_str(verdict));
-  j += fmt::format("  \"margin_m_per_s2\": {},\n", num(limit - worst));
-  j += fmt::format("  \"utilisation\": {},\n", num(worst / limit));
-  j += fmt::format("  \"speeds\": {{\"count\": {}, \"from_m_per_s\": {}, \"to_m_per_s\": {}}},\n", s.speeds_m_per_s.size(),
-                   num(s.speeds_m_per_s.front()), num(s.speeds_m_per_s.back()));
-  j += "  \"resonance_speeds_m_per_s\": [";
-  for (std::size_t i = 0; i < s.resonance_speeds_m_per_s.size(); ++i) j += (i ? ", " : "") + num(s.resonance_speeds_m_per_s[i]);
-  j += "],\n";
-  j += "  \"deck_x_m\": [";
-  for (std::size_t i = 0; i < r.deck_x_m.size(); ++i) j += (i ? ", " : "") + num(r.deck_x_m[i]);
-  j += "],\n";
-  j += fmt::format(
-      "  \"static\": {{\"determinant_length_m\": {}, \"Phi2\": {}, \"Phi3\": {}, \"phi_irregularity\": {}, "
-      "\"phi_irregularity_speed_m_per_s\": {}, \"lm71_alpha\": {}, \"lm71_defl_m\": {}, \"phi2_lm71_defl_m\": {}, "
-      "\"phi3_lm71_defl_m\": {}}},\n",
-      num(L), num(en1991_2_phi2(L)), num(en1991_2_phi3(L)),
-      num(en1991_2_phi_irregularity(L, f1, r.max_line_speed_m_per_s)), num(r.max_line_speed_m_per_s), num(r.lm71_alpha),
-      num(lm71_max(s)), num(en1991_2_phi2(L) * lm71_max(s)), num(en1991_2_phi3(L) * lm71_max(s)));
-  j += "  \"trains\": {\n";
-  for (std::size_t t = 0; t < results.size(); ++t) {
-    const TrainResult& x = results[t];
-    j += fmt::format(
-        "    {}: {{\"max_acc_m_per_s2\": {}, \"speed_at_max_acc_m_per_s\": {}, \"max_defl_m\": {}, "
-        "\"speed_at_max_defl_m_per_s\": {}, \"static_defl_m\": {}, \"phi_dyn\": {}, \"runs_not_ok\": {}}}{}\n",
-        json_str(r.trains[t].name), num(x.max_acc), num(x.speed_at_max_acc), num(x.max_defl), num(x.speed_at_max_defl),
-        num(x.static_defl), num(x.phi_dyn), x.failed, t + 1 < results.size() ? "," : "");
-  }
-  j += "  },\n";
-  j += fmt::format("  \"runs\": {},\n", s.speeds_m_per_s.size() * results.size());
-  j += fmt::format("  \"wall_time_s\": {}\n", num(wall_s));
-  j += "}\n";
-  return j;
+  Json j;
+  j["vbi_version"] = version();
+  j["status"] = interrupted ? "interrupted" : failed ? "failed" : "ok";
+  j["case"]["file"] = s.spec.info.source_file;
+  j["case"]["title"] = s.spec.info.title;
+  j["case"]["hash"] = s.spec.info.content_hash;
+  const std::size_t listed = std::min<std::size_t>(s.frequencies_Hz.size(), 10);
+  j["frequencies_Hz"] = std::vector<double>(s.frequencies_Hz.begin(), s.frequencies_Hz.begin() + listed);
+  j["acceleration_cutoff_Hz"] = s.cutoff_Hz;
+  j["damping_ratio"] = s.damping_ratio;
+  j["damping_source"] = r.bridge_type ? fmt::format("EN 1991-2 Table 6.6, {}, L = {:g} m{}", to_string(*r.bridge_type),
+                                                    s.span_for_damping_m, r.interaction_damping ? ", plus delta zeta" : "")
+                                      : std::string("[beam.damping]");
+  j["track"] = r.ballasted ? "ballasted" : "direct";
+  j["acceleration_limit_m_per_s2"] = limit;
+  j["max_acc_m_per_s2"] = worst;
+  j["governing_train"] = worst_train;
+  j["verdict"] = !complete ? "incomplete" : worst <= limit ? "pass" : "fail";
+  j["margin_m_per_s2"] = limit - worst;
+  j["utilisation"] = worst / limit;
+  j["speeds"]["count"] = s.speeds_m_per_s.size();
+  j["speeds"]["from_m_per_s"] = s.speeds_m_per_s.front();
+  j["speeds"]["to_m_per_s"] = s.speeds_m_per_s.back();
+  j["resonance_speeds_m_per_s"] = s.resonance_speeds_m_per_s;
+  j["deck_x_m"] = r.deck_x_m;
+  j["static"] = static_json(s);
+  j["trains"] = trains_json(r, results);
+  j["runs"] = s.speeds_m_per_s.size() * results.size();
+  j["wall_time_s"] = wall_s;
+  // Non-finite numbers come out as null; bytes that are not UTF-8 (a file name) as U+FFFD.
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string rail_report_md(const RailSetup& s, const std::vector<TrainResult>& results) {

@@ -1,34 +1,30 @@
 #pragma once
-// Private to the output room: the two JSON text primitives every summary writer uses.
+// Private to the output room: the JSON text of a summary, and the "case" block that the run and
+// mechanism summaries share. nlohmann stays out of the public headers.
 
-#include <cmath>
 #include <string>
 
-#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "vbi/case_info.hpp"
 
 namespace vbi::detail {
 
-/// A JSON number with 15 significant digits; non-finite values become null.
-inline std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.15g}", v) : "null"; }
+/// Keys come out in the order they were set.
+using Json = nlohmann::ordered_json;
 
-/// A JSON string literal with the required escapes.
-inline std::string json_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<int>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+/// Indented by two, with a final newline. Non-finite numbers come out as null (nlohmann's
+/// rule); bytes that are not UTF-8 (a file name, say) as U+FFFD instead of an exception.
+inline std::string json_text(const Json& j) { return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
+
+/// {"file", "title", "hash", "overrides"}.
+inline Json case_json(const CaseInfo& info) {
+  Json j;
+  j["file"] = info.source_file;
+  j["title"] = info.title;
+  j["hash"] = info.content_hash;
+  j["overrides"] = info.overrides;
+  return j;
 }
 
 }  // namespace vbi::detail

@@ -15,13 +15,12 @@ namespace {
 using mbd::Vec2;
 using Q = MechanismQuantity;
 
-std::string number(double v) { return detail::json_number(v); }
-std::string quoted(const std::string& s) { return detail::json_quoted(s); }
+using detail::Json;
 
-std::string coordinate_list(const mbd::Model& model, const std::vector<Eigen::Index>& indices) {
-  std::string out = "[";
-  for (std::size_t k = 0; k < indices.size(); ++k) out += (k ? ", " : "") + quoted(mbd::coordinate_name(model, indices[k]));
-  return out + "]";
+Json coordinate_list(const mbd::Model& model, const std::vector<Eigen::Index>& indices) {
+  Json out = Json::array();
+  for (const Eigen::Index k : indices) out.push_back(mbd::coordinate_name(model, k));
+  return out;
 }
 
 const Extreme& abs_max(const MechanismProbeSummary& p) {
@@ -30,6 +29,68 @@ const Extreme& abs_max(const MechanismProbeSummary& p) {
 
 bool uses_body(Q q) { return q != Q::ConstraintResidual; }
 bool uses_joint(Q q) { return q == Q::ReactionX || q == Q::ReactionY || q == Q::ReactionMoment; }
+
+Json probe_json(const MechanismProbeSummary& p, const mbd::Model& model, bool sampled) {
+  const Extreme& am = abs_max(p);
+  const Q q = p.probe.quantity;
+  Json j;
+  j["quantity"] = to_string(q);
+  j["unit"] = unit_of(q);
+  j["body"] = uses_body(q) ? Json(model.bodies[static_cast<std::size_t>(p.probe.body)].name) : Json(nullptr);
+  j["joint"] = uses_joint(q) ? Json(mbd::name_of(model.constraints[p.probe.joint])) : Json(nullptr);
+  // No samples: no extremes (null, not the zeros they start from).
+  const auto value = [sampled](double v) { return sampled ? Json(v) : Json(nullptr); };
+  j["max"] = value(p.max.value);
+  j["t_max_s"] = value(p.max.t_s);
+  j["min"] = value(p.min.value);
+  j["t_min_s"] = value(p.min.t_s);
+  j["abs_max"] = value(std::abs(am.value));
+  j["t_abs_max_s"] = value(am.t_s);
+  return j;
+}
+
+Json partition_json(const MechanismRunSummary& s, const mbd::Model& model) {
+  Json j;
+  j["initial_independent"] = coordinate_list(model, s.initial_partition->independent);
+  j["initial_dependent"] = coordinate_list(model, s.initial_partition->dependent);
+  j["repartitions"] = s.repartitions.size();
+  j["repartition_times_s"] = Json::array();
+  j["events"] = Json::array();
+  for (const mbd::RepartitionEvent& e : s.repartitions) {
+    j["repartition_times_s"].push_back(e.t);
+    Json event;
+    event["t_s"] = e.t;
+    event["reason"] = json_name(e.reason);
+    event["relative_pivot_ratio"] = e.relative_pivot_ratio;
+    event["newton_iterations"] = e.newton_iterations;
+    event["from_independent"] = coordinate_list(model, e.from.independent);
+    event["to_independent"] = coordinate_list(model, e.to.independent);
+    j["events"].push_back(std::move(event));
+  }
+  return j;
+}
+
+Json integrator_json(const MechanismRunSummary& s, const MultibodyCase& mechanism) {
+  const bool partitioned = s.method == MechanismMethod::Partitioned;
+  Json j;
+  j["method"] = partitioned ? "cvode_adams" : "ida_bdf";
+  j["rtol"] = partitioned ? mechanism.solver.partitioned.integrator.rtol : mechanism.solver.ggl.integrator.rtol;
+  j["atol"] = partitioned ? mechanism.solver.partitioned.integrator.atol : mechanism.solver.ggl.integrator.atol;
+  // simulate_ggl reports no statistics: their keys are there all the same, with null values.
+  const IntegratorStats st = s.stats.value_or(IntegratorStats{});
+  Json stats;
+  stats["steps"] = st.steps;
+  stats["rhs_evaluations"] = st.rhs_evaluations;
+  stats["nonlinear_iterations"] = st.nonlinear_iterations;
+  stats["nonlinear_failures"] = st.nonlinear_failures;
+  stats["error_test_failures"] = st.error_test_failures;
+  stats["restarts"] = st.restarts;
+  stats["max_order"] = st.max_order_used;
+  stats["last_order"] = st.last_order;
+  stats["last_step_s"] = st.last_step;
+  for (const auto& item : stats.items()) j[item.key()] = s.stats ? item.value() : Json(nullptr);
+  return j;
+}
 
 }  // namespace
 
@@ -78,90 +139,39 @@ void record_mechanism_samples(const MultibodyCase& mechanism, const std::vector<
 std::string mechanism_summary_json(const MechanismRunSummary& s, const MultibodyCase& mechanism, const CaseInfo& info) {
   const mbd::Model& model = mechanism.model;
   const bool partitioned = s.method == MechanismMethod::Partitioned;
-  std::string j = "{\n";
-  j += fmt::format("  \"vbi_version\": {},\n", quoted(version()));
-  j += "  \"kind\": \"mechanism\",\n";
-  j += fmt::format("  \"status\": {},\n", quoted(to_string(s.status)));
-  j += fmt::format("  \"message\": {},\n", quoted(s.message));
-  j += "  \"case\": {";
-  j += fmt::format("\"file\": {}, \"title\": {}, \"hash\": {}, \"overrides\": [", quoted(info.source_file),
-                   quoted(info.title), quoted(info.content_hash));
-  for (std::size_t i = 0; i < info.overrides.size(); ++i) j += (i ? ", " : "") + quoted(info.overrides[i]);
-  j += "]},\n";
-  j += fmt::format("  \"method\": {},\n", quoted(partitioned ? "partitioned" : "ggl"));
-  j += fmt::format("  \"t_end_s\": {},\n  \"t_reached_s\": {},\n  \"output_interval_s\": {},\n  \"samples\": {},\n",
-                   number(s.t_end_s), number(s.t_reached_s), number(s.output_interval_s), s.samples);
+  Json j;
+  j["vbi_version"] = version();
+  j["kind"] = "mechanism";
+  j["status"] = to_string(s.status);
+  j["message"] = s.message;
+  j["case"] = detail::case_json(info);
+  j["method"] = partitioned ? "partitioned" : "ggl";
+  j["t_end_s"] = s.t_end_s;
+  j["t_reached_s"] = s.t_reached_s;
+  j["output_interval_s"] = s.output_interval_s;
+  j["samples"] = s.samples;
   const Eigen::Index n = mbd::coordinate_count(model);
   const Eigen::Index m = mbd::constraint_count(model);
-  j += "  \"model\": {\"bodies\": [";
-  for (std::size_t b = 0; b < model.bodies.size(); ++b) j += (b ? ", " : "") + quoted(model.bodies[b].name);
-  j += fmt::format("], \"coordinates\": {}, \"constraint_equations\": {}, \"degrees_of_freedom\": {}}},\n", n, m, n - m);
-
-  j += "  \"probes\": {\n";
-  for (std::size_t i = 0; i < s.probes.size(); ++i) {
-    const MechanismProbeSummary& p = s.probes[i];
-    const Extreme& am = abs_max(p);
-    const std::string body = uses_body(p.probe.quantity) ? quoted(model.bodies[static_cast<std::size_t>(p.probe.body)].name) : "null";
-    const std::string joint = uses_joint(p.probe.quantity) ? quoted(mbd::name_of(model.constraints[p.probe.joint])) : "null";
-    j += fmt::format("    {}: {{\"quantity\": {}, \"unit\": {}, \"body\": {}, \"joint\": {}, ", quoted(p.probe.name),
-                     quoted(to_string(p.probe.quantity)), quoted(unit_of(p.probe.quantity)), body, joint);
-    if (s.samples > 0) {
-      j += fmt::format("\"max\": {}, \"t_max_s\": {}, \"min\": {}, \"t_min_s\": {}, \"abs_max\": {}, \"t_abs_max_s\": {}",
-                       number(p.max.value), number(p.max.t_s), number(p.min.value), number(p.min.t_s),
-                       number(std::abs(am.value)), number(am.t_s));
-    } else {
-      j += "\"max\": null, \"t_max_s\": null, \"min\": null, \"t_min_s\": null, \"abs_max\": null, \"t_abs_max_s\": null";
-    }
-    j += i + 1 < s.probes.size() ? "},\n" : "}\n";
-  }
-  j += "  },\n";
-
+  j["model"]["bodies"] = Json::array();
+  for (const auto& body : model.bodies) j["model"]["bodies"].push_back(body.name);
+  j["model"]["coordinates"] = n;
+  j["model"]["constraint_equations"] = m;
+  j["model"]["degrees_of_freedom"] = n - m;
+  j["probes"] = Json::object();
+  for (const MechanismProbeSummary& p : s.probes) j["probes"][p.probe.name] = probe_json(p, model, s.samples > 0);
   const mbd::ProjectionReport& pr = s.initial_projection;
-  j += fmt::format("  \"projection\": {{\"position_correction_norm\": {}, \"velocity_correction_norm\": {}, "
-                   "\"newton_iterations\": {}}},\n",
-                   number(pr.position_correction_norm), number(pr.velocity_correction_norm), pr.newton.iterations);
-  if (partitioned && s.initial_partition) {
-    j += fmt::format("  \"partition\": {{\"initial_independent\": {}, \"initial_dependent\": {}, \"repartitions\": {}, "
-                     "\"repartition_times_s\": [",
-                     coordinate_list(model, s.initial_partition->independent),
-                     coordinate_list(model, s.initial_partition->dependent), s.repartitions.size());
-    for (std::size_t i = 0; i < s.repartitions.size(); ++i) j += (i ? ", " : "") + number(s.repartitions[i].t);
-    j += "], \"events\": [";
-    for (std::size_t i = 0; i < s.repartitions.size(); ++i) {
-      const mbd::RepartitionEvent& e = s.repartitions[i];
-      j += fmt::format("{}\n    {{\"t_s\": {}, \"reason\": {}, \"relative_pivot_ratio\": {}, \"newton_iterations\": {}, "
-                       "\"from_independent\": {}, \"to_independent\": {}}}",
-                       i ? "," : "", number(e.t), quoted(json_name(e.reason)), number(e.relative_pivot_ratio),
-                       e.newton_iterations, coordinate_list(model, e.from.independent),
-                       coordinate_list(model, e.to.independent));
-    }
-    j += s.repartitions.empty() ? "]},\n" : "\n  ]},\n";
-  } else {
-    j += "  \"partition\": null,\n";
-  }
+  j["projection"]["position_correction_norm"] = pr.position_correction_norm;
+  j["projection"]["velocity_correction_norm"] = pr.velocity_correction_norm;
+  j["projection"]["newton_iterations"] = pr.newton.iterations;
+  j["partition"] = partitioned && s.initial_partition ? partition_json(s, model) : Json(nullptr);
   // The dependent positions are solved to the Newton tolerance only by the partitioned method.
-  j += fmt::format("  \"constraints\": {{\"max_position_residual\": {}, \"max_velocity_residual\": {}, "
-                   "\"newton_tolerance\": {}}},\n",
-                   number(s.max_position_residual), number(s.max_velocity_residual),
-                   partitioned ? number(mechanism.solver.partitioned.newton.tolerance) : "null");
-  const double rtol = partitioned ? mechanism.solver.partitioned.integrator.rtol : mechanism.solver.ggl.integrator.rtol;
-  const double atol = partitioned ? mechanism.solver.partitioned.integrator.atol : mechanism.solver.ggl.integrator.atol;
-  j += fmt::format("  \"integrator\": {{\"method\": {}, \"rtol\": {}, \"atol\": {}, ",
-                   quoted(partitioned ? "cvode_adams" : "ida_bdf"), number(rtol), number(atol));
-  if (s.stats) {
-    const IntegratorStats& st = *s.stats;
-    j += fmt::format("\"steps\": {}, \"rhs_evaluations\": {}, \"nonlinear_iterations\": {}, \"nonlinear_failures\": {}, "
-                     "\"error_test_failures\": {}, \"restarts\": {}, \"max_order\": {}, \"last_order\": {}, "
-                     "\"last_step_s\": {}}},\n",
-                     st.steps, st.rhs_evaluations, st.nonlinear_iterations, st.nonlinear_failures,
-                     st.error_test_failures, st.restarts, st.max_order_used, st.last_order, number(st.last_step));
-  } else {
-    j += "\"steps\": null, \"rhs_evaluations\": null, \"nonlinear_iterations\": null, \"nonlinear_failures\": null, "
-         "\"error_test_failures\": null, \"restarts\": null, \"max_order\": null, \"last_order\": null, "
-         "\"last_step_s\": null},\n";
-  }
-  j += fmt::format("  \"wall_time_s\": {}\n}}\n", number(s.wall_time_s));
-  return j;
+  j["constraints"]["max_position_residual"] = s.max_position_residual;
+  j["constraints"]["max_velocity_residual"] = s.max_velocity_residual;
+  j["constraints"]["newton_tolerance"] =
+      partitioned ? Json(mechanism.solver.partitioned.newton.tolerance) : Json(nullptr);
+  j["integrator"] = integrator_json(s, mechanism);
+  j["wall_time_s"] = s.wall_time_s;
+  return detail::json_text(j);
 }
 
 }  // namespace vbi

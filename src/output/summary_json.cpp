@@ -3,18 +3,85 @@
 
 #include <cmath>
 
-#include <fmt/format.h>
-
 #include "vbi/simulate/vehicle_spec.hpp"
 #include "vbi/version.hpp"
 
 namespace vbi {
 namespace {
 
-std::string number(double v) { return detail::json_number(v); }
-std::string quoted(const std::string& s) { return detail::json_quoted(s); }
+using detail::Json;
 
 const Extreme& abs_max(const ProbeSummary& p) { return std::abs(p.max.value) >= std::abs(p.min.value) ? p.max : p.min; }
+
+Json probe_json(const ProbeSummary& p) {
+  const Extreme& am = abs_max(p);
+  // x only where the probe reads the beam at a position (not a moving mass's or a body's state).
+  const bool at_x = p.quantity == "deflection" || p.quantity == "velocity" || p.quantity == "acceleration" ||
+                    p.quantity == "longitudinal" || p.quantity == "rotation";
+  Json j;
+  j["quantity"] = p.quantity;
+  j["unit"] = p.unit;
+  if (at_x) j["x_m"] = p.probe.x_m;
+  if (p.cutoff_Hz) {
+    j["cutoff_Hz"] = *p.cutoff_Hz;
+    j["modes_counted"] = p.modes_counted;
+  }
+  j["max"] = p.max.value;
+  j["t_max_s"] = p.max.t_s;
+  j["min"] = p.min.value;
+  j["t_min_s"] = p.min.t_s;
+  j["abs_max"] = std::abs(am.value);
+  j["t_abs_max_s"] = am.t_s;
+  if (p.static_extreme) j["static_max"] = *p.static_extreme;
+  if (p.impact_factor) {
+    j["impact_factor"] = p.impact_factor->value;
+    j["t_impact_factor_s"] = p.impact_factor->t_s;
+  }
+  if (p.impact_factor_total) {
+    j["impact_factor_total"] = p.impact_factor_total->value;
+    j["t_impact_factor_total_s"] = p.impact_factor_total->t_s;
+  }
+  return j;
+}
+
+Json contact_json(const RunSummary& s) {
+  Json events = Json::array();
+  for (const ContactEvent& e : s.events) {
+    Json event;
+    event["kind"] = to_string(e.kind);
+    event["t_s"] = e.t_s;
+    event["x_m"] = e.x_m;
+    if (!e.wheel.empty()) event["wheel"] = e.wheel;
+    events.push_back(std::move(event));
+  }
+  Json j;
+  j["events"] = std::move(events);
+  if (s.valid_until_s) j["valid_until_s"] = *s.valid_until_s;
+  if (s.min_contact_force_N) j["min_force_N"] = *s.min_contact_force_N;
+  if (s.stop_time_s) j["stop_time_s"] = *s.stop_time_s;
+  return j;
+}
+
+Json integrator_json(const RunSummary& s, const IntegratorOptions& options) {
+  const IntegratorStats& st = s.stats;
+  Json j;
+  j["method"] = to_string(options.method);
+  j["rtol"] = options.rtol;
+  j["atol"] = options.atol;
+  j["steps"] = st.steps;
+  j["rhs_evaluations"] = st.rhs_evaluations;
+  j["nonlinear_iterations"] = st.nonlinear_iterations;
+  j["nonlinear_failures"] = st.nonlinear_failures;
+  j["error_test_failures"] = st.error_test_failures;
+  j["restarts"] = st.restarts;
+  j["repartitions"] = s.repartitions;
+  j["max_order"] = st.max_order_used;
+  j["last_order"] = st.last_order;
+  j["last_step_s"] = st.last_step;
+  j["error_drivers"] = Json::array();
+  for (const auto& d : s.error_drivers) j["error_drivers"].push_back(Json{{"state", d.state}, {"share", d.share}});
+  return j;
+}
 
 }  // namespace
 
@@ -42,79 +109,25 @@ std::string summary_json(const RunSummary& s, const SimulationSpec& spec, const 
 }
 
 std::string summary_json(const RunSummary& s, const SummaryContext& spec, const CaseInfo& info) {
-  std::string j = "{\n";
-  j += fmt::format("  \"vbi_version\": {},\n", quoted(version()));
-  j += fmt::format("  \"status\": {},\n", quoted(to_string(s.status)));
-  j += fmt::format("  \"message\": {},\n", quoted(s.message));
-  j += "  \"case\": {";
-  j += fmt::format("\"file\": {}, \"title\": {}, \"hash\": {}, \"overrides\": [", quoted(info.source_file),
-                   quoted(info.title), quoted(info.content_hash));
-  for (std::size_t i = 0; i < info.overrides.size(); ++i) j += (i ? ", " : "") + quoted(info.overrides[i]);
-  j += "]},\n";
-  j += fmt::format("  \"t_end_s\": {},\n  \"t_reached_s\": {},\n", number(spec.t_end_s), number(s.t_reached_s));
-  j += fmt::format("  \"crossing\": {{\"start_s\": {}, \"end_s\": {}}},\n", number(s.crossing_start_s),
-                   number(s.crossing_end_s));
-  j += fmt::format("  \"beam\": {{\"representation\": {}, \"coordinates\": {}, \"modal_frequencies_Hz\": [",
-                   quoted(to_string(spec.beam)), s.beam_coordinates);
-  for (std::size_t i = 0; i < s.modal_frequencies_Hz.size(); ++i) j += (i ? ", " : "") + number(s.modal_frequencies_Hz[i]);
-  j += "]},\n";
-  j += "  \"probes\": {\n";
-  for (std::size_t i = 0; i < s.probes.size(); ++i) {
-    const ProbeSummary& p = s.probes[i];
-    const Extreme& am = abs_max(p);
-    // x only where the probe reads the beam at a position (not a moving mass's or a body's state).
-    const bool at_x = p.quantity == "deflection" || p.quantity == "velocity" || p.quantity == "acceleration" ||
-                      p.quantity == "longitudinal" || p.quantity == "rotation";
-    j += fmt::format("    {}: {{\"quantity\": {}, \"unit\": {}, ", quoted(p.probe.name), quoted(p.quantity),
-                     quoted(p.unit));
-    if (at_x) j += fmt::format("\"x_m\": {}, ", number(p.probe.x_m));
-    if (p.cutoff_Hz) j += fmt::format("\"cutoff_Hz\": {}, \"modes_counted\": {}, ", number(*p.cutoff_Hz), p.modes_counted);
-    j += fmt::format("\"max\": {}, \"t_max_s\": {}, \"min\": {}, \"t_min_s\": {}, \"abs_max\": {}, \"t_abs_max_s\": {}",
-                     number(p.max.value), number(p.max.t_s), number(p.min.value), number(p.min.t_s),
-                     number(std::abs(am.value)), number(am.t_s));
-    if (p.static_extreme) j += fmt::format(", \"static_max\": {}", number(*p.static_extreme));
-    if (p.impact_factor) {
-      j += fmt::format(", \"impact_factor\": {}, \"t_impact_factor_s\": {}", number(p.impact_factor->value),
-                       number(p.impact_factor->t_s));
-    }
-    if (p.impact_factor_total) {
-      j += fmt::format(", \"impact_factor_total\": {}, \"t_impact_factor_total_s\": {}",
-                       number(p.impact_factor_total->value), number(p.impact_factor_total->t_s));
-    }
-    j += i + 1 < s.probes.size() ? "},\n" : "}\n";
-  }
-  j += "  },\n";
-  j += "  \"contact\": {\"events\": [";
-  for (std::size_t i = 0; i < s.events.size(); ++i) {
-    j += fmt::format("{}{{\"kind\": {}, \"t_s\": {}, \"x_m\": {}", i ? ", " : "", quoted(to_string(s.events[i].kind)),
-                     number(s.events[i].t_s), number(s.events[i].x_m));
-    if (!s.events[i].wheel.empty()) j += fmt::format(", \"wheel\": {}", quoted(s.events[i].wheel));
-    j += "}";
-  }
-  j += "]";
-  if (s.valid_until_s) j += fmt::format(", \"valid_until_s\": {}", number(*s.valid_until_s));
-  if (s.min_contact_force_N) j += fmt::format(", \"min_force_N\": {}", number(*s.min_contact_force_N));
-  if (s.stop_time_s) j += fmt::format(", \"stop_time_s\": {}", number(*s.stop_time_s));
-  j += "},\n";
-  const IntegratorStats& st = s.stats;
-  j += fmt::format(
-      "  \"integrator\": {{\"method\": {}, \"rtol\": {}, \"atol\": {}, \"steps\": {}, \"rhs_evaluations\": {}, "
-      "\"nonlinear_iterations\": {}, \"nonlinear_failures\": {}, \"error_test_failures\": {}, "
-      "\"restarts\": {}, \"repartitions\": {}, \"max_order\": {}, \"last_order\": {}, \"last_step_s\": {}, "
-      "\"error_drivers\": [",
-      quoted(to_string(spec.integrator.method)), number(spec.integrator.rtol), number(spec.integrator.atol), st.steps,
-      st.rhs_evaluations, st.nonlinear_iterations, st.nonlinear_failures, st.error_test_failures, st.restarts,
-      s.repartitions, st.max_order_used, st.last_order, number(st.last_step));
-  for (std::size_t k = 0; k < s.error_drivers.size(); ++k) {
-    j += fmt::format("{}{{\"state\": {}, \"share\": {}}}", k == 0 ? "" : ", ", quoted(s.error_drivers[k].state),
-                     number(s.error_drivers[k].share));
-  }
-  j += "]},\n";
-  j += "  \"warnings\": [";
-  for (std::size_t k = 0; k < s.warnings.size(); ++k) j += (k == 0 ? "" : ", ") + quoted(s.warnings[k]);
-  j += "],\n";
-  j += fmt::format("  \"wall_time_s\": {}\n}}\n", number(s.wall_time_s));
-  return j;
+  Json j;
+  j["vbi_version"] = version();
+  j["status"] = to_string(s.status);
+  j["message"] = s.message;
+  j["case"] = detail::case_json(info);
+  j["t_end_s"] = spec.t_end_s;
+  j["t_reached_s"] = s.t_reached_s;
+  j["crossing"]["start_s"] = s.crossing_start_s;
+  j["crossing"]["end_s"] = s.crossing_end_s;
+  j["beam"]["representation"] = to_string(spec.beam);
+  j["beam"]["coordinates"] = s.beam_coordinates;
+  j["beam"]["modal_frequencies_Hz"] = s.modal_frequencies_Hz;
+  j["probes"] = Json::object();
+  for (const ProbeSummary& p : s.probes) j["probes"][p.probe.name] = probe_json(p);
+  j["contact"] = contact_json(s);
+  j["integrator"] = integrator_json(s, spec.integrator);
+  j["warnings"] = s.warnings;
+  j["wall_time_s"] = s.wall_time_s;
+  return detail::json_text(j);
 }
 
 std::vector<SummaryScalar> summary_scalars(const RunSummary& s) {

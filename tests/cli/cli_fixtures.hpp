@@ -9,10 +9,13 @@
 #include <map>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 namespace vbi::testing::cli {
 
@@ -41,17 +44,25 @@ inline std::string read(const fs::path& p) {
   return s.str();
 }
 
-/// The first number after "key": at or after `from` in a JSON text (NaN if there is none).
-inline double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
-  const std::string quoted = "\"" + key + "\": ";
-  for (auto at = json.find(quoted, std::min(from, json.size())); at != std::string::npos;
-       at = json.find(quoted, at + 1)) {
-    const char* start = json.c_str() + at + quoted.size();
-    char* end = nullptr;
-    const double v = std::strtod(start, &end);
-    if (end != start) return v;
+using Json = nlohmann::json;
+
+/// A JSON file (summary.json) parsed; throws, naming the file, when it is missing or malformed.
+inline Json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error(p.string() + ": cannot open");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw std::runtime_error(p.string() + ": not valid JSON: " + e.what());
   }
-  return std::nan("");
+}
+
+/// The number at `pointer` ("/probes/mid2/min"); throws when it is missing or not a number
+/// (null included: a non-finite value).
+inline double number_at(const Json& j, const std::string& pointer) {
+  const Json& v = j.at(Json::json_pointer(pointer));
+  if (!v.is_number()) throw std::runtime_error(pointer + " is " + v.dump() + ", not a number");
+  return v.get<double>();
 }
 
 /// history.csv as columns by name.

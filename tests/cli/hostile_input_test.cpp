@@ -68,7 +68,7 @@ TEST(Signals, SigtermDuringARunEndsWith143AndACompleteInterruptedResult) {
   EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10));
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(code, 143);
-  EXPECT_NE(read(dir / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+  EXPECT_EQ(read_json(dir / "summary.json").at("status"), "interrupted");
   EXPECT_TRUE(fs::exists(dir / "history.csv"));
   EXPECT_FALSE(fs::exists(dir / ".history.csv.partial"));
 }
@@ -83,7 +83,7 @@ TEST(Signals, SigintDuringARunEndsWith130) {
   const int code = exit_status(pid);
   if (code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(code, 130);
-  EXPECT_NE(read(dir / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+  EXPECT_EQ(read_json(dir / "summary.json").at("status"), "interrupted");
 }
 
 TEST(Signals, SigtermWhileBuildingAHugeModelEndsPromptlyAndWritesNothing) {
@@ -185,7 +185,9 @@ TEST(Warnings, MeaninglessPhysicsWarnsOnStderrAndInTheSummaryAndStrictRefuses) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.rfind("warning: " + case_path("moving_load_ss.toml") + ": probes.midspan: a deflection of ", 0), 0U)
       << r.output;
-  EXPECT_NE(read(dir / "summary.json").find("\"warnings\": [\"probes.midspan: a deflection of "), std::string::npos);
+  const Json warnings = read_json(dir / "summary.json").at("warnings");
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_EQ(warnings[0].get<std::string>().rfind("probes.midspan: a deflection of ", 0), 0U) << warnings;
   // --strict: the same line as an error, exit 1 (the results are written: the warning is about them).
   const Result strict = run_vbi(args + dir.string() + " --force --strict");
   EXPECT_EQ(strict.exit_code, 1);

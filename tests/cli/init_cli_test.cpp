@@ -55,7 +55,7 @@ TEST(InitCli, MovingLoadTemplateImpactFactorMatchesTimoshenkoSeries) {
   ASSERT_EQ(run_vbi("init moving-load -q -o " + (dir / "case.toml").string()).exit_code, 0);
   const Result r = run_vbi("run -q " + (dir / "case.toml").string() + " -o " + (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const double impact = json_number(read(dir / "out" / "summary.json"), "impact_factor");
+  const double impact = number_at(read_json(dir / "out" / "summary.json"), "/probes/midspan/impact_factor");
   const analytic::SimplySupportedBeam beam{10.0, 4.03e6, 50.47};
   const analytic::MovingForceSeries exact(beam, 10e3, 60.0 / 3.6, 400);
   const double expected = exact.impact_factor_during_crossing(5.0).value;

@@ -24,12 +24,12 @@ fs::path fresh_dir(const char* name) { return fresh("vbi_mechanism_cli_test_", n
 
 constexpr double g0 = 9.80665;
 
-
-// The number after the first "key": at or after `from` (summary.json keys are unique per block).
-double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
-  const std::size_t at = json.find("\"" + key + "\": ", from);
-  if (at == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+// Whether any element of a JSON array has `key` equal to `value`.
+bool any_has(const Json& list, const std::string& key, const Json& value) {
+  for (const Json& item : list) {
+    if (item.at(key) == value) return true;
+  }
+  return false;
 }
 
 // Value at time t of a column sampled at `times` (exact match within rounding of the CSV).
@@ -109,13 +109,13 @@ TEST(MechanismCli, PendulumPeriodFromHistoryZeroCrossingsMatchesCompleteElliptic
     ASSERT_NEAR(h.at("tip_ay_m_per_s2")[i], L * (std::sin(th) * a + std::cos(th) * w * w), 1e-9);
   }
 
-  const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("status"), "ok") << summary;
   // phi independent, x and y dependent: their block of Phi_q is the identity, never singular.
-  EXPECT_NE(summary.find("\"initial_independent\": [\"rod.phi\"]"), std::string::npos) << summary;
-  EXPECT_EQ(json_number(summary, "repartitions"), 0.0);
-  EXPECT_LE(json_number(summary, "max_position_residual"), json_number(summary, "newton_tolerance"));
-  EXPECT_GT(json_number(summary, "steps"), 0.0);
+  EXPECT_EQ(summary.at("partition").at("initial_independent"), Json::array({"rod.phi"})) << summary;
+  EXPECT_EQ(number_at(summary, "/partition/repartitions"), 0.0);
+  EXPECT_LE(number_at(summary, "/constraints/max_position_residual"), number_at(summary, "/constraints/newton_tolerance"));
+  EXPECT_GT(number_at(summary, "/integrator/steps"), 0.0);
 }
 
 // cases/slider_crank.toml: the SUNDIALS idaSlCrank_dns example in Cartesian bodies, started with
@@ -137,22 +137,23 @@ TEST(MechanismCli, SliderCrankMatchesIdaReferenceAndRepartitionsBeforeTheDeadCen
     EXPECT_NEAR(at_time(h, "rod_angle_rad", t), p, 1e-4) << "t = " << t;
   }
 
-  const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("status"), "ok") << summary;
   // Every output sample solves Phi = 0 to the Newton tolerance of the dependent-coordinate solve.
-  const double newton_tolerance = json_number(summary, "newton_tolerance");
+  const double newton_tolerance = number_at(summary, "/constraints/newton_tolerance");
   EXPECT_DOUBLE_EQ(newton_tolerance, 1e-12);
-  EXPECT_LE(json_number(summary, "max_position_residual"), newton_tolerance);
+  EXPECT_LE(number_at(summary, "/constraints/max_position_residual"), newton_tolerance);
   // x is stationary in q at the dead centre, so the run must leave it before the crank gets there.
-  EXPECT_NE(summary.find("\"initial_independent\": [\"rod.x\"]"), std::string::npos) << summary;
-  EXPECT_GE(json_number(summary, "repartitions"), 1.0);
-  const double first_repartition = json_number(summary, "t_s", summary.find("\"events\""));
+  const Json& partition = summary.at("partition");
+  EXPECT_EQ(partition.at("initial_independent"), Json::array({"rod.x"})) << summary;
+  EXPECT_GE(number_at(summary, "/partition/repartitions"), 1.0);
+  const double first_repartition = number_at(summary, "/partition/events/0/t_s");
   const double dead_centre = zero_crossings(h.at("t_s"), h.at("crank_angle_rad")).front();
   EXPECT_NEAR(dead_centre, 2.57, 0.01);  // between IDA's outputs at 2.5 s (q = 0.072) and 2.75 s
   EXPECT_GT(first_repartition, 0.0);
   EXPECT_LT(first_repartition, dead_centre);
-  EXPECT_NE(summary.find("\"reason\": \"ill_conditioned\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"to_independent\": [\"crank.phi\"]"), std::string::npos) << summary;
+  EXPECT_TRUE(any_has(partition.at("events"), "reason", "ill_conditioned")) << summary;
+  EXPECT_TRUE(any_has(partition.at("events"), "to_independent", Json::array({"crank.phi"}))) << summary;
   // The pin's reaction moment about the pin itself is zero.
   for (double m : h.at("pin_moment_N_m")) ASSERT_LE(std::abs(m), 1e-12);
 }
@@ -174,9 +175,9 @@ TEST(MechanismCli, SliderCrankGglCrossCheckInIdaAgreesWithCoordinatePartitioning
       ASSERT_NEAR(a.at(column)[i], b.at(column)[i], 1e-7) << column << " at t = " << a.at("t_s")[i];
     }
   }
-  const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"method\": \"ggl\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"partition\": null"), std::string::npos) << summary;
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("method"), "ggl") << summary;
+  EXPECT_TRUE(summary.at("partition").is_null()) << summary;
 }
 
 TEST(MechanismCli, BadMechanismInputExitsOneAndWritesNothing) {
@@ -198,9 +199,9 @@ TEST(MechanismCli, NewtonFailureExitsThreeAndTheSummarySaysWhy) {
                        " --set mechanism.solver.newton_tolerance=1e-14 --set mechanism.solver.newton_max_iterations=1");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("Newton on Phi = 0 did not converge in 1 iterations"), std::string::npos) << r.output;
-  const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("did not converge"), std::string::npos) << summary;
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("status"), "failed") << summary;
+  EXPECT_NE(summary.at("message").get<std::string>().find("did not converge"), std::string::npos) << summary;
   const auto h = read_history(dir / "history.csv");
   ASSERT_GE(h.at("t_s").size(), 2U);
   EXPECT_LT(h.at("t_s").back(), 1.0);

@@ -13,7 +13,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using vbi::testing::cli::Json;
 using vbi::testing::cli::read;
+using vbi::testing::cli::read_json;
 
 int vbi(const std::string& args) {
   const int status = std::system((std::string(VBI_CLI) + " " + args + " -q > /dev/null 2>&1").c_str());
@@ -38,12 +40,13 @@ TEST(NumericalFailure, ChatteringStiffContactFailsWithAHintAndKeepsTheHistory) {
   text.replace(hertz, next - hertz, "[load.hertz]\nstiffness = 1e30\n\n");
   std::ofstream(dir / "stiff.toml") << text;
   EXPECT_EQ(vbi("run " + (dir / "stiff.toml").string() + " -o " + (dir / "out").string()), 3);
-  const std::string summary = read(dir / "out" / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("contact events chatter: 200 events within"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("try integrator.method = \\\"bdf\\\""), std::string::npos);
+  const Json summary = read_json(dir / "out" / "summary.json");
+  EXPECT_EQ(summary.at("status"), "failed");
+  const std::string message = summary.at("message").get<std::string>();
+  EXPECT_NE(message.find("contact events chatter: 200 events within"), std::string::npos) << message;
+  EXPECT_NE(message.find("try integrator.method = \"bdf\""), std::string::npos) << message;
   // Chattering contact is cured by resolving it, never by loosening the tolerances.
-  EXPECT_EQ(summary.find("looser tolerances"), std::string::npos) << summary;
+  EXPECT_EQ(summary.dump().find("looser tolerances"), std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(dir / "out" / "history.csv"));
 }
 
@@ -52,9 +55,9 @@ TEST(NumericalFailure, StepBudgetEndsARunThatCannotFinish) {
   EXPECT_EQ(vbi("run " + std::string(VBI_SOURCE_DIR) + "/cases/moving_load_ss.toml --set integrator.method=adams --set integrator.max_steps=1000 -o " +
                 (dir / "out").string()),
             3);
-  const std::string summary = read(dir / "out" / "summary.json");
-  EXPECT_NE(summary.find("the run needed more than 1000 integrator steps (integrator.max_steps)"), std::string::npos)
-      << summary;
+  const std::string message = read_json(dir / "out" / "summary.json").at("message").get<std::string>();
+  EXPECT_NE(message.find("the run needed more than 1000 integrator steps (integrator.max_steps)"), std::string::npos)
+      << message;
 }
 
 }  // namespace

@@ -32,13 +32,6 @@ std::vector<std::vector<double>> csv_rows(const fs::path& file, std::vector<std:
   return rows;
 }
 
-// The first value of a JSON list: "key": [v, ...].
-double first_of_list(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": [");
-  if (at == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + at + key.size() + 5, nullptr);
-}
-
 TEST(RailCli, TrainsListsTheTenHslmATrainsWithTheirAxleCounts) {
   const Result r = run_vbi("trains");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -59,10 +52,10 @@ TEST(RailCli, OneRunOfTheCheckEqualsVbiRunOfTheSameTrainAndSpeed) {
   const auto rows = csv_rows(dir / "envelope.csv", &header);
   ASSERT_EQ(rows.size(), 1u);
   ASSERT_EQ(header, (std::vector<std::string>{"speed_m_per_s", "HSLM-A3_acc_m_per_s2", "HSLM-A3_defl_m"}));
-  const std::string summary = read(dir / "summary.json");
-  const double cutoff = json_number(summary, "acceleration_cutoff_Hz");
-  const double f1 = first_of_list(summary, "frequencies_Hz");
-  EXPECT_EQ(json_number(summary, "damping_ratio"), 0.01);  // Table 6.6, prestressed, L = 20 m
+  const Json summary = read_json(dir / "summary.json");
+  const double cutoff = number_at(summary, "/acceleration_cutoff_Hz");
+  const double f1 = number_at(summary, "/frequencies_Hz/0");
+  EXPECT_EQ(number_at(summary, "/damping_ratio"), 0.01);  // Table 6.6, prestressed, L = 20 m
   // The same bridge as a vbi run case.
   std::string text = read(case_path("rail_ss_20m.toml"));
   text = text.substr(0, text.find("[rail]"));
@@ -96,9 +89,9 @@ x = 10
   const fs::path run_dir = fresh("vbi_rail_", "one_run");
   const Result run = run_vbi("run " + case_file.string() + " -q -o " + run_dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const std::string s = read(run_dir / "summary.json");
-  const double acc = json_number(s, "abs_max", s.find("\"acc\""));
-  const double defl = json_number(s, "abs_max", s.find("\"defl\""));
+  const Json s = read_json(run_dir / "summary.json");
+  const double acc = number_at(s, "/probes/acc/abs_max");
+  const double defl = number_at(s, "/probes/defl/abs_max");
   EXPECT_NEAR(rows[0][1], acc, 1e-9 * acc);
   EXPECT_NEAR(rows[0][2], defl, 1e-9 * defl);
 }
@@ -118,14 +111,14 @@ TEST(RailCli, AccelerationPeaksAtTheResonanceSpeedF1DOverI) {
   for (const auto& row : rows) {
     if (row[1] > best) best = row[1], at = row[0];
   }
-  const double f1 = first_of_list(read(dir / "summary.json"), "frequencies_Hz");
+  const double f1 = number_at(read_json(dir / "summary.json"), "/frequencies_Hz/0");
   EXPECT_NEAR(at, f1 * 18.0 / 2, 1.0) << "peak " << best << " m/s^2 at " << at << " m/s";
   // and well above the level between resonances (at 75 m/s)
   EXPECT_GT(best, 2.0 * rows.back()[1]);
 }
 
 TEST(RailCli, ShippedCasesRunAndWriteEnvelopeSummaryAndReport) {
-  std::string summary_3span;
+  Json summary_3span;
   for (const char* name : {"rail_ss_20m.toml", "rail_3span_continuous.toml"}) {
     const fs::path dir = fresh("vbi_rail_", name);
     const Result r = run_vbi(std::string("rail ") + case_path(name) + " -q -o " + dir.string());
@@ -134,9 +127,9 @@ TEST(RailCli, ShippedCasesRunAndWriteEnvelopeSummaryAndReport) {
     const auto rows = csv_rows(dir / "envelope.csv", &header);
     EXPECT_EQ(header.size(), 21u) << name;  // speed + 10 trains x (acc, defl)
     EXPECT_GT(rows.size(), 100u) << name << ": steps of at most 2.5 km/h";
-    const std::string summary = read(dir / "summary.json");
-    EXPECT_NE(summary.find("\"verdict\""), std::string::npos);
-    EXPECT_NE(summary.find("\"HSLM-A10\""), std::string::npos);
+    const Json summary = read_json(dir / "summary.json");
+    EXPECT_TRUE(summary.contains("verdict")) << name;
+    EXPECT_TRUE(summary.at("trains").contains("HSLM-A10")) << name;
     const std::string report = read(dir / "report.md");
     EXPECT_NE(report.find("## Verdict"), std::string::npos);
     EXPECT_NE(report.find("rail_acceleration.png"), std::string::npos);
@@ -144,8 +137,8 @@ TEST(RailCli, ShippedCasesRunAndWriteEnvelopeSummaryAndReport) {
   }
   // The 3-span case: Table 6.6 steel/composite at L = 20 m (0.5 %) plus Δζ(20 m) =
   // 0.118 / 0.398 % (the Fig. 6.15 formula), and the direct-fastening limit.
-  EXPECT_NEAR(json_number(summary_3span, "damping_ratio"), 0.005 + 0.118 / 0.398 / 100, 1e-9);
-  EXPECT_EQ(json_number(summary_3span, "acceleration_limit_m_per_s2"), 5.0);
+  EXPECT_NEAR(number_at(summary_3span, "/damping_ratio"), 0.005 + 0.118 / 0.398 / 100, 1e-9);
+  EXPECT_EQ(number_at(summary_3span, "/acceleration_limit_m_per_s2"), 5.0);
 }
 
 TEST(RailCli, BadRailInputNamesTheKey) {

@@ -22,12 +22,13 @@ TEST(RunCommand, TableOneMovingLoadMatchesTheExactSeriesAndWritesTheContractFile
   const fs::path dir = fresh("table1");
   const Result r = vbi("run " + case_path("moving_load_ss.toml") + " -q -o " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos);
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("status"), "ok");
   const double v = 37.0 / 3.6;
   const vbi::analytic::MovingForceSeries exact({0.625, 4.03e6, 50.47}, 349 * 9.80665, v, 1487);
-  EXPECT_NEAR(json_number(summary, "impact_factor") / exact.impact_factor_during_crossing(0.3125).value, 1.0, 3e-3);
-  EXPECT_NEAR(json_number(summary, "static_max") / -exact.static_max_deflection(0.3125), 1.0, 1e-12);
+  EXPECT_NEAR(number_at(summary, "/probes/midspan/impact_factor") / exact.impact_factor_during_crossing(0.3125).value,
+              1.0, 3e-3);
+  EXPECT_NEAR(number_at(summary, "/probes/midspan/static_max") / -exact.static_max_deflection(0.3125), 1.0, 1e-12);
   std::ifstream history(dir / "history.csv");
   std::string header;
   std::getline(history, header);
@@ -49,10 +50,10 @@ TEST(RunCommand, MovingMassCaseReportsContactForce) {
   const fs::path dir = fresh("mass");
   const Result r = vbi("run " + case_path("moving_mass_ss.toml") + " -q --set load.speed=\"300 km/h\" -o " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string summary = read(dir / "summary.json");
+  const Json summary = read_json(dir / "summary.json");
   // The contact force oscillates about the weight, 349 kgf = 3422.5 N.
-  EXPECT_GT(json_number(summary, "max"), 0.0);
-  EXPECT_NE(summary.find("\"contact\": {\"quantity\": \"contact_force\""), std::string::npos) << summary;
+  EXPECT_GT(number_at(summary, "/probes/contact/max"), 0.0);
+  EXPECT_EQ(summary.at("probes").at("contact").at("quantity"), "contact_force") << summary;
 }
 
 TEST(SweepCommand, WritesOneRowPerValueInOrder) {

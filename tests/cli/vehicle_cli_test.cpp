@@ -20,8 +20,14 @@ namespace cli = vbi::testing::cli;
 fs::path fresh(const std::string& name) { return cli::fresh("vbi_vehicle_test_", name); }
 
 // The probe's "min" in summary.json.
-double probe_min(const std::string& summary, const std::string& probe) {
-  return json_number(summary, "min", summary.find("\"" + probe + "\": {"));
+double probe_min(const Json& summary, const std::string& probe) { return number_at(summary, "/probes/" + probe + "/min"); }
+
+// Whether summary.json's contact events hold one of this kind (and, if given, this wheel) with a time.
+bool has_event(const Json& summary, const std::string& kind, const std::string& wheel = "") {
+  for (const Json& e : summary.at("contact").at("events")) {
+    if (e.at("kind") == kind && e.at("t_s").is_number() && (wheel.empty() || e.value("wheel", "") == wheel)) return true;
+  }
+  return false;
 }
 
 TEST(VehicleCases, ThreeSpanVehicleDeflectsTheSecondSpanMoreThanItsMovingLoad) {
@@ -30,17 +36,17 @@ TEST(VehicleCases, ThreeSpanVehicleDeflectsTheSecondSpanMoreThanItsMovingLoad) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Result l = run_vbi("run " + case_path("bridge_3span_moving_load.toml") + " -q -o " + load.string());
   ASSERT_EQ(l.exit_code, 0) << l.output;
-  const std::string summary = read(vehicle / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos);
+  const Json summary = read_json(vehicle / "summary.json");
+  EXPECT_EQ(summary.at("status"), "ok");
   EXPECT_NEAR(probe_min(summary, "mid2") / -2.040444e-02, 1.0, 2e-3);
   EXPECT_NEAR(probe_min(summary, "bounce") / 0.1942236, 1.0, 2e-3);
-  EXPECT_NEAR(probe_min(read(load / "summary.json"), "mid2") / -1.749887e-02, 1.0, 2e-3);
-  EXPECT_EQ(json_number(summary, "max", summary.find("\"mid2_u\": {")), 0.0);  // free rolling: no u
+  EXPECT_NEAR(probe_min(read_json(load / "summary.json"), "mid2") / -1.749887e-02, 1.0, 2e-3);
+  EXPECT_EQ(number_at(summary, "/probes/mid2_u/max"), 0.0);  // free rolling: no u
   // The front wheel rolls off the bridge end onto the exit road and bounces (separation events).
-  EXPECT_NE(summary.find("\"kind\": \"separation\", \"t_s\": "), std::string::npos);
-  EXPECT_NE(summary.find("\"wheel\": \"car.front\""), std::string::npos);
-  EXPECT_EQ(json_number(summary, "repartitions"), 0.0);
-  EXPECT_EQ(summary.find("stop_time_s"), std::string::npos);  // nothing brakes
+  EXPECT_TRUE(has_event(summary, "separation")) << summary.at("contact");
+  EXPECT_TRUE(has_event(summary, "separation", "car.front")) << summary.at("contact");
+  EXPECT_EQ(number_at(summary, "/integrator/repartitions"), 0.0);
+  EXPECT_FALSE(summary.at("contact").contains("stop_time_s"));  // nothing brakes
   std::ifstream history(vehicle / "history.csv");
   std::string header;
   std::getline(history, header);
@@ -64,13 +70,13 @@ TEST(VehicleCases, WheelbaseAndFoundationStudiesReproduceTheirRecordedResponses)
                                    {"bridge_3span_discrete_foundation.toml", "mid2", -1.445677e-02},
                                    {"bridge_3span_discrete_foundation.toml", "bounce", 0.2012418}};
   std::string last;
-  std::string summary;
+  Json summary;
   for (const Study& s : studies) {
     if (last != s.file) {
       const fs::path dir = fresh(s.file);
       const Result r = run_vbi("run " + case_path(s.file) + " -q -o " + dir.string());
       ASSERT_EQ(r.exit_code, 0) << s.file << ": " << r.output;
-      summary = read(dir / "summary.json");
+      summary = read_json(dir / "summary.json");
       last = s.file;
     }
     EXPECT_NEAR(probe_min(summary, s.probe) / s.min, 1.0, 2e-3) << s.file << " " << s.probe;
@@ -87,14 +93,14 @@ TEST(VehicleCases, BrakingCaseStopsNearThePapersTimeOnTheElasticAndTheRigidBridg
   const Result q = run_vbi("run " + case_path("bridge_3span_braking.toml") + " -q --set bridge.rigid=true -o " +
                        rigid.string());
   ASSERT_EQ(q.exit_code, 0) << q.output;
-  const std::string a = read(elastic / "summary.json"), b = read(rigid / "summary.json");
-  EXPECT_NEAR(json_number(a, "stop_time_s"), 3.31609, 2e-3 * 3.316);
-  EXPECT_NEAR(json_number(b, "stop_time_s"), 3.31303, 2e-3 * 3.313);
-  EXPECT_NEAR(json_number(a, "stop_time_s") / 3.4, 1.0, 0.05);
-  EXPECT_NE(a.find("\"kind\": \"stop\""), std::string::npos);
-  EXPECT_NE(b.find("\"representation\": \"rigid\""), std::string::npos);
-  EXPECT_GT(json_number(a, "max", a.find("\"mid2_u\": {")), 1e-5);
-  EXPECT_EQ(json_number(b, "max", b.find("\"mid2_u\": {")), 0.0);
+  const Json a = read_json(elastic / "summary.json"), b = read_json(rigid / "summary.json");
+  EXPECT_NEAR(number_at(a, "/contact/stop_time_s"), 3.31609, 2e-3 * 3.316);
+  EXPECT_NEAR(number_at(b, "/contact/stop_time_s"), 3.31303, 2e-3 * 3.313);
+  EXPECT_NEAR(number_at(a, "/contact/stop_time_s") / 3.4, 1.0, 0.05);
+  EXPECT_TRUE(has_event(a, "stop")) << a.at("contact");
+  EXPECT_EQ(b.at("beam").at("representation"), "rigid");
+  EXPECT_GT(number_at(a, "/probes/mid2_u/max"), 1e-5);
+  EXPECT_EQ(number_at(b, "/probes/mid2_u/max"), 0.0);
 }
 
 // The Table 3 vehicle on rigid (continuous) wheels: the rear wheel rolls from the approach onto
@@ -117,8 +123,8 @@ TEST(VehicleCases, RigidWheelsLiftOffWhereTheRearWheelEntersTheTiltedBridgeEnd) 
                            (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("contact: car.rear lift_off at t = 0.1548"), std::string::npos) << r.output;
-  const std::string summary = read(dir / "out" / "summary.json");
-  EXPECT_NEAR(json_number(summary, "valid_until_s"), 2.15 / (50 / 3.6), 1e-5);
+  const Json summary = read_json(dir / "out" / "summary.json");
+  EXPECT_NEAR(number_at(summary, "/contact/valid_until_s"), 2.15 / (50 / 3.6), 1e-5);
 }
 
 TEST(VehicleCases, SpeedSweepWritesOneRowPerSpeed) {
