@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vbi/case_info.hpp"
+#include "vbi/enum_names.hpp"
 #include "vbi/simulate/run.hpp"
 
 namespace vbi {
@@ -15,7 +16,10 @@ struct VehicleSimulationSpec;
 
 /// How the beam was integrated: summary.json's beam.representation.
 enum class BeamRepresentation { FiniteElements, Modal, Rigid };
-/// "finite_elements", "modal", "rigid".
+inline constexpr EnumNames<BeamRepresentation, 3> beam_representation_names{
+    {{BeamRepresentation::FiniteElements, "finite_elements"},
+     {BeamRepresentation::Modal, "modal"},
+     {BeamRepresentation::Rigid, "rigid"}}};
 [[nodiscard]] const char* to_string(BeamRepresentation representation);
 /// Modal for a reduced beam and for the exact method (modal superposition), else the FE model.
 [[nodiscard]] BeamRepresentation representation_of(const SimulationSpec& spec);
