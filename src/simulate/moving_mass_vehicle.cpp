@@ -62,6 +62,7 @@ VehicleSimulationSpec moving_mass_vehicle(const SimulationSpec& spec) {
   out.output_interval_s = spec.output_interval_s;
   out.restart_at_nodes = spec.restart_at_nodes;
   out.road_profile = spec.road_profile;
+  out.moving_mass = true;
   for (const Probe& p : spec.probes) {
     VehicleProbe q;
     q.beam = p;

@@ -417,9 +417,15 @@ bool VehicleBridgeSystem::loaded(double t, const Vector& y) const {
 std::optional<double> VehicleBridgeSystem::watched_contact_force(double t, const Vector& y) const {
   ensure_contacts(t, y);
   double least = std::numeric_limits<double>::infinity();
+  bool any = false;
   for (const auto& v : vehicles_) {
-    for (const WheelContact& c : v->contact) least = std::min(least, c.normal_N);
+    for (const WheelContact& c : v->contact) {
+      if (spec_.moving_mass && !c.on_beam) continue;  // the mass's: while it is on the beam
+      least = std::min(least, c.normal_N);
+      any = true;
+    }
   }
+  if (!any) return std::nullopt;
   return least;
 }
 

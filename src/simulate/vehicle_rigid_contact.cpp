@@ -201,7 +201,8 @@ void VehicleBridgeSystem::rigid_events(double t, Vector& y, const std::vector<in
     const auto [k, i] = rigid_wheels_[r];
     const Vehicle& v = *vehicles_[k];
     const WheelContact& c = v.contact[i];
-    const bool pulled = impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load(v.model);
+    const bool pulled =
+        !spec_.moving_mass && impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load(v.model);
     if (pulled || c.normal_N < 0.0) {
       summary.events.push_back({ContactEventKind::LiftOff, t, c.x_m, v.name + "." + v.wheels[i].name});
       lift_off = true;

@@ -127,6 +127,10 @@ struct VehicleSimulationSpec {
   /// The road's surface profile r(x) (approach, deck and exit) under every wheel; null: a
   /// smooth road.
   std::shared_ptr<const RoadProfile> road_profile;
+  /// The moving mass's meanings (moving_mass_vehicle.hpp) instead of a vehicle's: the least
+  /// contact force counts wheels on the deck only, and a rigid wheel is carried across a jump of
+  /// the road's slope (onto and off the deck) without the tensile-impulse lift-off check.
+  bool moving_mass = false;
 };
 
 }  // namespace vbi
