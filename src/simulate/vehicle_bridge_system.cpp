@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -534,6 +535,23 @@ bool VehicleBridgeSystem::probe_rate(std::size_t index, double t, const Vector& 
       return true;
   }
   return false;
+}
+
+double VehicleBridgeSystem::highest_wheel_hop_Hz() const {
+  double highest = 0.0;
+  std::size_t index = 0;  // static_loads_ lists every wheel, vehicle by vehicle
+  for (const auto& v : vehicles_) {
+    for (const WheelSpec& w : v->wheels) {
+      const double load = index < static_loads_.size() ? static_loads_[index].downward_N : 0.0;
+      ++index;
+      if (w.law == ContactLaw::Rigid || !(load > 0.0)) continue;
+      const double k = w.law == ContactLaw::Hertz ? 1.5 * w.hertz_N_per_m1_5 * std::sqrt(overlap_for(w, load))
+                                                   : w.linear_N_per_m;
+      const double m = v->model.bodies[static_cast<std::size_t>(w.body)].mass_kg;
+      highest = std::max(highest, std::sqrt(k / m) / (2.0 * std::numbers::pi));
+    }
+  }
+  return highest;
 }
 
 double VehicleBridgeSystem::mechanical_energy(double t, const Vector& y) const {

@@ -120,6 +120,11 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// Static wheel loads of the initial equilibrium (N, downward +) at their offsets from the
   /// first vehicle's first wheel: the moving-load model of the same axle loads.
   [[nodiscard]] std::vector<MovingForce> static_axle_loads() const { return static_loads_; }
+  /// The highest wheel-hop frequency (Hz): √(k / m) / 2π of each compliant wheel, k its
+  /// contact's tangent stiffness under its static load (1.5 K_H δ₀^{1/2} for Hertz) and m the
+  /// mass of its body; 0 when no wheel is compliant or loaded. The rule for a modal beam under
+  /// vehicles: [beam.reduction] cutoff at (or above) this frequency (docs/case-format.md).
+  [[nodiscard]] double highest_wheel_hop_Hz() const;
   /// Mechanical energy (J): beam ½ḋᵀMḋ + ½dᵀKd, vehicles' kinetic energy and potential of
   /// gravity and springs, and the contact springs' potential ((2/5) K_H δ^{5/2}, ½ k δ²).
   /// Constant for an undamped, frictionless run (up to the work of the neglected slope terms).
