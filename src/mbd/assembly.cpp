@@ -71,7 +71,6 @@ ProjectionReport project_initial_conditions(const Model& model, double t, State&
 
 NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
                                        const NewtonOptions& options) {
-  check_coordinate_size(model, q, "q", "solve_dependent_positions");
   ConstraintWorkspace work;
   Eigen::VectorXd iterate = q;
   const NewtonReport report = solve_dependent_positions(model, partition, t, iterate, options, work);

@@ -92,8 +92,12 @@ std::string describe(const Model& model, const Partition& partition) {
 
 Eigen::VectorXd gather(const ConstVecRef& v, const std::vector<Eigen::Index>& indices) {
   Eigen::VectorXd out(static_cast<Eigen::Index>(indices.size()));
-  for (std::size_t k = 0; k < indices.size(); ++k) out[static_cast<Eigen::Index>(k)] = v[indices[k]];
+  gather(v, indices, out);
   return out;
+}
+
+void gather(const ConstVecRef& v, const std::vector<Eigen::Index>& indices, VecRef out) {
+  for (std::size_t k = 0; k < indices.size(); ++k) out[static_cast<Eigen::Index>(k)] = v[indices[k]];
 }
 
 void scatter(const ConstVecRef& values, const std::vector<Eigen::Index>& indices, VecRef v) {

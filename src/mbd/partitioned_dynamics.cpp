@@ -86,9 +86,7 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
   }
   qdd_ = a.x.head(n);
   lambda_ = a.x.tail(m);
-  for (std::size_t k = 0; k < partition_.independent.size(); ++k) {
-    qddi[static_cast<Eigen::Index>(k)] = qdd_[partition_.independent[k]];
-  }
+  gather(qdd_, partition_.independent, qddi);
 }
 
 void PartitionedDynamics::evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi,

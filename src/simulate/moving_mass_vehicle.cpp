@@ -83,19 +83,11 @@ RunSummary run_moving_mass(const SimulationSpec& spec, HistorySink* history, con
   const auto wall_start = std::chrono::steady_clock::now();
   const VehicleSimulationSpec vehicle = moving_mass_vehicle(spec);
   VehicleBridgeSystem system(vehicle);
-  RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
+  RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, moving_load_static_extremes(spec)};
   const MovingPath& path = spec.load.path;
   const double fastest = std::max(path.speed_m_per_s, path.velocity_m_per_s(spec.t_end_s));
   control.integrator.max_step =
       tighter_step_limit(control.integrator.max_step, profile_step_limit_s(spec.road_profile.get(), fastest));
-  for (const Probe& p : spec.probes) {
-    std::optional<double> s;
-    if (p.quantity == ProbeQuantity::Deflection) {
-      s = static_extreme_deflection(spec.beam, spec.load, p.x_m);  // the weight m g as a moving load
-      if (*s == 0.0) s.reset();
-    }
-    control.static_extremes.push_back(s);
-  }
   RunSummary summary = run_coupled(system, control, history, stop, progress);
   // Named as the mass: its probes' quantities, and events without a wheel.
   for (std::size_t i = 0; i < summary.probes.size() && i < spec.probes.size(); ++i) {

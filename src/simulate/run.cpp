@@ -1,6 +1,5 @@
 #include "vbi/simulate/run.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -8,7 +7,6 @@
 #include "vbi/simulate/exact_moving_load.hpp"
 #include "vbi/simulate/moving_mass_vehicle.hpp"
 #include "vbi/simulate/moving_load_system.hpp"
-#include "vbi/simulate/road.hpp"
 
 namespace vbi {
 
@@ -24,6 +22,19 @@ RunSummary run_coupled(CoupledSystem& system, const RunControl& control, History
   return run.finish();
 }
 
+std::vector<std::optional<double>> moving_load_static_extremes(const SimulationSpec& spec) {
+  std::vector<std::optional<double>> out;
+  for (const Probe& p : spec.probes) {
+    std::optional<double> s;
+    if (p.quantity == ProbeQuantity::Deflection) {
+      s = static_extreme_deflection(spec.beam, spec.load, p.x_m);  // masses: their weight m g
+      if (*s == 0.0) s.reset();
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
 RunSummary run_simulation(const SimulationSpec& spec, HistorySink* history, const std::atomic<bool>* stop,
                           const RunProgress& progress) {
   if (!(spec.t_end_s > 0.0)) throw std::invalid_argument("run: t_end must be > 0");
@@ -32,15 +43,7 @@ RunSummary run_simulation(const SimulationSpec& spec, HistorySink* history, cons
   if (spec.load.kind != MovingSystemKind::Forces) return run_moving_mass(spec, history, stop, progress);
   const auto wall_start = std::chrono::steady_clock::now();
   MovingLoadSystem system(spec);
-  RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
-  for (const Probe& p : spec.probes) {
-    std::optional<double> s;
-    if (p.quantity == ProbeQuantity::Deflection) {
-      s = static_extreme_deflection(spec.beam, spec.load, p.x_m);
-      if (*s == 0.0) s.reset();
-    }
-    control.static_extremes.push_back(s);
-  }
+  const RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, moving_load_static_extremes(spec)};
   RunSummary summary = run_coupled(system, control, history, stop, progress);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;

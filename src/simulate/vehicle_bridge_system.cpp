@@ -150,10 +150,7 @@ void VehicleBridgeSystem::contact_loads(Vehicle& v) const {
   }
 }
 
-void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* ydot_out) const {
-  Vector* const out = ydot_out != nullptr ? ydot_out : &work_rates_[0];
-  Vector& ydot = *out;
-  if (ydot.size() != size_) ydot.resize(size_);
+void VehicleBridgeSystem::evaluate_contacts(double t, const ConstVectorRef& y) const {
   const auto d = y.head(n_);
   const auto dv = y.segment(n_, n_);
   for (const auto& vp : vehicles_) {
@@ -163,6 +160,15 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
     for (std::size_t i = 0; i < v.wheels.size(); ++i) surface(d, dv, v.first_wheel + i, v.contact[i]);
     contact_forces(v);
   }
+}
+
+void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* ydot_out) const {
+  Vector* const out = ydot_out != nullptr ? ydot_out : &work_rates_[0];
+  Vector& ydot = *out;
+  if (ydot.size() != size_) ydot.resize(size_);
+  const auto d = y.head(n_);
+  const auto dv = y.segment(n_, n_);
+  evaluate_contacts(t, y);
   if (!rigid_wheels_.empty() && !static_phase_) solve_rigid_contacts(t, d, dv);
   for (const auto& vp : vehicles_) accelerate(*vp, t, ydot.segment(vp->offset, 2 * vp->ni));
   if (n_ > 0) {
@@ -189,20 +195,13 @@ void VehicleBridgeSystem::ensure(double t, const Vector& y) const {
 }
 
 void VehicleBridgeSystem::ensure_contacts(double t, const Vector& y) const {
-  if ((cache_valid_ || contacts_valid_) && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
+  // (a full evaluation sets contacts_valid_ too)
+  if (contacts_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
   if (!rigid_wheels_.empty()) {
     evaluate(t, y, nullptr);
     return;
   }
-  const auto d = y.head(n_);
-  const auto dv = y.segment(n_, n_);
-  for (const auto& vp : vehicles_) {
-    Vehicle& v = *vp;
-    configure(v, t, y.segment(v.offset, 2 * v.ni));
-    kinematics(v);
-    for (std::size_t i = 0; i < v.wheels.size(); ++i) surface(d, dv, v.first_wheel + i, v.contact[i]);
-    contact_forces(v);
-  }
+  evaluate_contacts(t, y);
   cached_t_ = t;
   cached_y_ = y;
   cache_valid_ = false;

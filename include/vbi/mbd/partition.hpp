@@ -51,6 +51,8 @@ void validate(const Model& model, const Partition& partition);
 
 /// Entries of v at the given indices, and the inverse (scatter into v).
 [[nodiscard]] Eigen::VectorXd gather(const ConstVecRef& v, const std::vector<Eigen::Index>& indices);
+/// The same into `out` (indices.size() entries), without allocating.
+void gather(const ConstVecRef& v, const std::vector<Eigen::Index>& indices, VecRef out);
 void scatter(const ConstVecRef& values, const std::vector<Eigen::Index>& indices, VecRef v);
 
 }  // namespace vbi::mbd

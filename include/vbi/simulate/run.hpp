@@ -139,6 +139,9 @@ struct RunProgress {
 /// the moving system's forces (mass weights for masses), found from one influence line
 /// (Maxwell: w at x_p due to a unit load at s is w at s due to a unit load at x_p).
 [[nodiscard]] double static_extreme_deflection(const BeamModel& beam, const MovingLoadSpec& load, double x_probe);
+/// Per probe of `spec`: the static extreme of a deflection probe (none where it is 0 or for
+/// other quantities), the impact factors' reference of a moving-load or moving-mass run.
+[[nodiscard]] std::vector<std::optional<double>> moving_load_static_extremes(const SimulationSpec& spec);
 /// The same for a group of downward forces at fixed offsets from a moving reference point.
 [[nodiscard]] double static_extreme_deflection(const BeamModel& beam, const std::vector<MovingForce>& forces,
                                                double x_probe);

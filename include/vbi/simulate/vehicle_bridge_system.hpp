@@ -133,6 +133,8 @@ class VehicleBridgeSystem final : public CoupledSystem {
  private:
   struct Vehicle;
   void evaluate(double t, const ConstVectorRef& y, Vector* ydot) const;
+  // The vehicles' configurations and every wheel's contact values (rigid wheels' forces aside).
+  void evaluate_contacts(double t, const ConstVectorRef& y) const;
   // What an evaluation at (t, y) leaves in the vehicles' workspaces: ensure() everything (the
   // accelerations too), ensure_contacts() the configurations and the compliant wheels' contact
   // values only (events, positions and forces of probes, the partition check: no augmented solve
