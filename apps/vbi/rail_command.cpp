@@ -24,6 +24,7 @@
 #include "run_support.hpp"
 #include "sweep_record.hpp"
 #include "vbi/beam/moment_influence_line.hpp"
+#include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/case/case_error.hpp"
 #include "vbi/case/load_case.hpp"
@@ -53,11 +54,12 @@ struct RailSetup {
   std::shared_ptr<const BeamModel> beam;
   std::vector<double> frequencies_Hz;  ///< vertical modes, ascending
   double cutoff_Hz = 0.0;
+  int modes_counted = 0;         ///< the modes within the cut-off (mode_within_cutoff)
   double damping_ratio = 0.0;    ///< ζ used (Table 6.6 [+ Δζ]); NaN when [beam.damping] gives it
   double span_for_damping_m = 0.0;
   double determinant_length_m = 0.0;
   std::vector<double> speeds_m_per_s;
-  std::vector<double> resonance_speeds_m_per_s;  ///< f₁ D / i inside the grid, all trains
+  std::vector<double> resonance_speeds_m_per_s;  ///< f_k D / i inside the grid: counted modes, all trains
   double after_exit_s = 0.0;
   /// α · LM71's static deflection extreme at each deck probe (from its influence line).
   std::vector<double> lm71_defl_m;
@@ -93,7 +95,11 @@ std::vector<double> lm71_deflections(const BeamModel& beam, const std::vector<do
   return out;
 }
 
-std::vector<double> speed_grid(const RailCheckSpec& r, double f1_Hz, std::vector<double>& resonances) {
+/// The speeds of the check: the grid, refined (unless the user gave a count) at v = f_k D / i
+/// for every counted mode k, since a continuous deck's peak may come from its second or third
+/// mode rather than the first.
+std::vector<double> speed_grid(const RailCheckSpec& r, const std::vector<double>& counted_Hz,
+                               std::vector<double>& resonances) {
   std::vector<double> v;
   const double max_step = 2.5 / 3.6;  // 2.5 km/h
   double from = r.speed_from_m_per_s.value_or(40.0);
@@ -105,9 +111,11 @@ std::vector<double> speed_grid(const RailCheckSpec& r, double f1_Hz, std::vector
   for (const Train& t : r.trains) {
     const auto& D = t.regular_spacing_m;  // HSLM-A: D; HSLM-B: d; a file's train: unknown
     if (!D) continue;
-    for (int i = 1; i <= 6; ++i) {
-      const double vi = f1_Hz * *D / i;
-      if (vi >= from - 1e-9 && vi <= to + 1e-9) resonances.push_back(vi);
+    for (double f : counted_Hz) {
+      for (int i = 1; i <= 6; ++i) {
+        const double vi = f * *D / i;
+        if (vi >= from - 1e-9 && vi <= to + 1e-9) resonances.push_back(vi);
+      }
     }
   }
   std::sort(resonances.begin(), resonances.end());
@@ -143,7 +151,8 @@ RailSetup setup_rail(CaseSpec spec) {
   }
   s.cutoff_Hz = en1990_deck_acceleration_cutoff_Hz(s.frequencies_Hz[0], s.frequencies_Hz[2]);
   int counted = 0;
-  for (double f : s.frequencies_Hz) counted += f <= s.cutoff_Hz * (1 + 1e-12) ? 1 : 0;
+  for (double f : s.frequencies_Hz) counted += mode_within_cutoff(f, s.cutoff_Hz) ? 1 : 0;
+  s.modes_counted = counted;
   s.damping_ratio = std::numeric_limits<double>::quiet_NaN();
   if (r.bridge_type) {
     s.damping_ratio = en1991_2_damping_ratio(*r.bridge_type, longest) +
@@ -168,7 +177,8 @@ RailSetup setup_rail(CaseSpec spec) {
   spec.integrator.method = IntegrationMethod::Exact;
   s.after_exit_s = spec.output.after_exit_s.value_or(2.0 / s.frequencies_Hz[0]);
   s.beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
-  s.speeds_m_per_s = speed_grid(r, s.frequencies_Hz[0], s.resonance_speeds_m_per_s);
+  const std::vector<double> counted_Hz(s.frequencies_Hz.begin(), s.frequencies_Hz.begin() + counted);
+  s.speeds_m_per_s = speed_grid(r, counted_Hz, s.resonance_speeds_m_per_s);
   s.lm71_defl_m = lm71_deflections(*s.beam, r.deck_x_m, r.lm71_alpha);
   // The bending moment at the deck probes: its influence line, α · LM71 on it, and later
   // each train standing on it (y_stat of the moment).
@@ -198,8 +208,9 @@ struct RailPoint {
   std::string status;
   std::string message;
   double acc = std::numeric_limits<double>::quiet_NaN();   ///< max |a| over the deck probes
-  double defl = std::numeric_limits<double>::quiet_NaN();  ///< max |w|
-  double static_defl = std::numeric_limits<double>::quiet_NaN();  ///< the static extreme there
+  double defl = std::numeric_limits<double>::quiet_NaN();  ///< max |w| over the deck probes
+  std::vector<double> defl_at;    ///< max |w| at each deck probe
+  std::vector<double> static_at;  ///< |the static extreme| at each deck probe (0: none)
   std::vector<double> moment;  ///< max |M| at each deck probe (none with a continuous foundation)
 };
 
@@ -228,22 +239,19 @@ RailPoint run_point(const RailSetup& s, const ExactModalBasis& basis, const Trai
     const RunSummary r = run_exact(point_simulation(s, train, speed), basis, nullptr, stop_flag());
     p.status = to_string(r.status);
     p.message = r.message;
-    double acc = 0.0, defl = 0.0, ratio = -1.0, stat = 0.0;
+    double acc = 0.0, defl = 0.0;
     for (const auto& probe : r.probes) {
       const double peak = std::max(std::abs(probe.max.value), std::abs(probe.min.value));
       if (probe.probe.quantity == ProbeQuantity::Acceleration) acc = std::max(acc, peak);
       if (probe.probe.quantity == ProbeQuantity::Moment) p.moment.push_back(peak);
       if (probe.probe.quantity == ProbeQuantity::Deflection) {
         defl = std::max(defl, peak);
-        if (probe.static_extreme && std::abs(*probe.static_extreme) > 0.0 && peak / std::abs(*probe.static_extreme) > ratio) {
-          ratio = peak / std::abs(*probe.static_extreme);
-          stat = std::abs(*probe.static_extreme);
-        }
+        p.defl_at.push_back(peak);
+        p.static_at.push_back(probe.static_extreme ? std::abs(*probe.static_extreme) : 0.0);
       }
     }
     p.acc = acc;
     p.defl = defl;
-    p.static_defl = stat;
   } catch (const std::exception& e) {
     p.status = "error";
     p.message = e.what();
@@ -275,7 +283,10 @@ struct TrainResult {
 TrainResult train_result(const RailSetup& s, const Train& train, const std::vector<RailPoint>& runs) {
   TrainResult r;
   for (const auto& eta : s.moment_il) r.static_moment_Nm.push_back(static_train_extreme(eta, s.il_step_m, train));
-  double best_ratio = 0.0;
+  // φ'dyn per deck probe (its largest dynamic deflection over the speeds over its own static
+  // one: the static extreme does not depend on the speed), then the largest over the probes.
+  const std::size_t deck = s.spec.rail->deck_x_m.size();
+  std::vector<double> max_at(deck, 0.0), static_at(deck, 0.0);
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const RailPoint& p = runs[j];
     if (p.status != "ok") {
@@ -284,9 +295,16 @@ TrainResult train_result(const RailSetup& s, const Train& train, const std::vect
     }
     if (p.acc > r.max_acc) r.max_acc = p.acc, r.speed_at_max_acc = s.speeds_m_per_s[j];
     if (p.defl > r.max_defl) r.max_defl = p.defl, r.speed_at_max_defl = s.speeds_m_per_s[j];
-    if (p.static_defl > 0.0) {
-      best_ratio = std::max(best_ratio, p.defl / p.static_defl);
-      r.static_defl = p.static_defl;
+    for (std::size_t i = 0; i < std::min({deck, p.defl_at.size(), p.static_at.size()}); ++i) {
+      max_at[i] = std::max(max_at[i], p.defl_at[i]);
+      static_at[i] = std::max(static_at[i], p.static_at[i]);
+    }
+  }
+  double best_ratio = 0.0;
+  for (std::size_t i = 0; i < deck; ++i) {
+    if (static_at[i] > 0.0 && max_at[i] / static_at[i] > best_ratio) {
+      best_ratio = max_at[i] / static_at[i];
+      r.static_defl = static_at[i];
     }
   }
   r.phi_dyn = best_ratio > 0.0 ? best_ratio - 1.0 : std::numeric_limits<double>::quiet_NaN();
@@ -399,6 +417,8 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<TrainResult>
   const std::size_t listed = std::min<std::size_t>(s.frequencies_Hz.size(), 10);
   j["frequencies_Hz"] = std::vector<double>(s.frequencies_Hz.begin(), s.frequencies_Hz.begin() + listed);
   j["acceleration_cutoff_Hz"] = s.cutoff_Hz;
+  j["acceleration_modes_counted"] = s.modes_counted;
+  j["acceleration_modes_Hz"] = std::vector<double>(s.frequencies_Hz.begin(), s.frequencies_Hz.begin() + s.modes_counted);
   j["damping_ratio"] = s.damping_ratio;
   j["damping_source"] = r.bridge_type ? fmt::format("EN 1991-2 Table 6.6, {}, L = {:g} m{}", to_string(*r.bridge_type),
                                                     s.span_for_damping_m, r.interaction_damping ? ", plus delta zeta" : "")
@@ -483,6 +503,14 @@ std::string rail_report_md(const RailSetup& s, const std::vector<TrainResult>& r
   }());
   m += fmt::format("| f₁, f₂, f₃ | {:.3f}, {:.3f}, {:.3f} Hz |\n", s.frequencies_Hz[0], s.frequencies_Hz[1], s.frequencies_Hz[2]);
   m += fmt::format("| acceleration cut-off max(30 Hz, 1.5 f₁, f₃) | {:.2f} Hz |\n", s.cutoff_Hz);
+  m += fmt::format("| modes counted in the acceleration (f ≤ cut-off, relative tolerance {:g}) | {}: {} Hz |\n",
+                   cutoff_relative_tolerance, s.modes_counted, [&] {
+                     std::string list;
+                     for (int k = 0; k < s.modes_counted; ++k) {
+                       list += fmt::format("{}{:.3f}", k ? ", " : "", s.frequencies_Hz[static_cast<std::size_t>(k)]);
+                     }
+                     return list;
+                   }());
   if (std::isfinite(s.damping_ratio)) {
     m += fmt::format("| damping ζ (Table 6.6, {}, L = {:g} m{}) | {:.3f} % |\n", to_string(*r.bridge_type),
                      s.span_for_damping_m, r.interaction_damping ? ", plus Δζ" : "", 100 * s.damping_ratio);
@@ -509,7 +537,8 @@ std::string rail_report_md(const RailSetup& s, const std::vector<TrainResult>& r
   m += "\n![Deck acceleration against speed](rail_acceleration.png)\n\n";
   m += "![Envelope of the trains](rail_envelope.png)\n\n";
   if (!s.resonance_speeds_m_per_s.empty()) {
-    m += "Resonance speeds v = f₁ D / i (HSLM-B: f₁ d / i) inside the speed range (marked in the figures): ";
+    m += "Resonance speeds v = f_k D / i of the counted modes k (HSLM-B: f_k d / i), i = 1 … 6, inside the speed range "
+         "(added to the grid, marked in the figures): ";
     for (std::size_t i = 0; i < s.resonance_speeds_m_per_s.size(); ++i) {
       m += fmt::format("{}{:.1f}", i ? ", " : "", s.resonance_speeds_m_per_s[i] * 3.6);
     }
@@ -611,7 +640,9 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   std::mutex print_mutex;
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) != 0;
   std::atomic<std::size_t> reused{0}, unsaved{0};
-  // A record holds acceleration, deflection, static deflection and the moment at each moment probe.
+  // A record holds the acceleration, the deflection, each deck probe's deflection and static
+  // deflection, and the moment at each moment probe.
+  const std::size_t deck = s.spec.rail->deck_x_m.size();
   const auto moment_probes = static_cast<std::size_t>(std::count_if(
       s.spec.probes.begin(), s.spec.probes.end(), [](const Probe& p) { return p.quantity == ProbeQuantity::Moment; }));
   auto worker = [&] {
@@ -623,17 +654,27 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
       const auto previous = resume ? read_sweep_record(record_file) : std::nullopt;
       if (previous && previous->case_hash == hash && previous->vbi_version == version() &&
           (previous->status == "ok" || previous->status == "failed") &&
-          previous->scalars.size() == 3 + moment_probes) {
-        points[t][j] = {previous->status, previous->message, previous->scalars[0].value, previous->scalars[1].value,
-                        previous->scalars[2].value, {}};
-        for (std::size_t i = 3; i < previous->scalars.size(); ++i) points[t][j].moment.push_back(previous->scalars[i].value);
+          previous->scalars.size() == 2 + 2 * deck + moment_probes) {
+        const auto& v = previous->scalars;
+        RailPoint& p = points[t][j];
+        p = {previous->status, previous->message, v[0].value, v[1].value, {}, {}, {}};
+        for (std::size_t i = 0; i < deck; ++i) {
+          p.defl_at.push_back(v[2 + 2 * i].value);
+          p.static_at.push_back(v[3 + 2 * i].value);
+        }
+        for (std::size_t i = 2 + 2 * deck; i < v.size(); ++i) p.moment.push_back(v[i].value);
         ++reused;
       } else {
         points[t][j] = run_point(s, basis, trains[t], s.speeds_m_per_s[j]);
         const RailPoint& p = points[t][j];
         if (p.status != to_string(RunStatus::Interrupted)) {
           try {
-            std::vector<SummaryScalar> values{{"acc_m_per_s2", p.acc}, {"defl_m", p.defl}, {"static_defl_m", p.static_defl}};
+            std::vector<SummaryScalar> values{{"acc_m_per_s2", p.acc}, {"defl_m", p.defl}};
+            for (std::size_t i = 0; i < deck; ++i) {
+              const double w = i < p.defl_at.size() ? p.defl_at[i] : NAN, w0 = i < p.static_at.size() ? p.static_at[i] : NAN;
+              values.push_back({fmt::format("defl_{}_m", i), w});
+              values.push_back({fmt::format("static_defl_{}_m", i), w0});
+            }
             for (std::size_t i = 0; i < p.moment.size(); ++i) values.push_back({fmt::format("moment_{}_Nm", i), p.moment[i]});
             write_sweep_record(record_file, {hash, version(), p.status, p.message, values});
           } catch (const std::exception& e) {
@@ -658,7 +699,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   const bool interrupted = stop_requested();
   for (auto& row : points) {
     for (auto& p : row) {
-      if (p.status.empty()) p = {"not_run", "interrupted before this run", NAN, NAN, NAN, {}};
+      if (p.status.empty()) p = {"not_run", "interrupted before this run", NAN, NAN, {}, {}, {}};
     }
   }
   std::vector<TrainResult> results;

@@ -580,6 +580,24 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
       x += s.length_m;
     }
   }
+  // A deck point on a support that holds the deck (pinned, roller, clamped) never moves: its
+  // acceleration is 0 and its φ'dyn undefined, a "pass" that checks nothing. "On" is within
+  // 1e-9 of the beam's length, the tolerance with which the beam locates any point.
+  {
+    double at = 0.0;
+    for (std::size_t i = 0; i < spec.beam.supports.size(); ++i) {
+      const SupportKind kind = spec.beam.supports[i].kind;
+      const bool holds = kind == SupportKind::Pinned || kind == SupportKind::Roller || kind == SupportKind::Clamped;
+      for (double x : rail.deck_x_m) {
+        if (holds && std::abs(x - at) <= 1e-9 * total_length_m) {
+          r.fail("deck", fmt::format("{} m is on support {} ({}), where the deck does not move; put the deck points "
+                                     "inside the spans (default: every mid-span)",
+                                     x, i, name_of(support_kind_names, kind)));
+        }
+      }
+      if (i < spec.beam.spans.size()) at += spec.beam.spans[i].length_m;
+    }
+  }
   rail.determinant_length_m = r.optional_quantity("determinant_length", dim::length, Range::positive());
   rail.lm71_alpha = r.quantity_or("alpha", dim::dimensionless, 1.0, Range{0.0, 2.0, false, true});
   rail.dynamic_moment = r.boolean_or("dynamic_moment", false);

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/static_response.hpp"
 
@@ -76,12 +77,12 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
       const auto f = modes.frequencies_Hz();
       for (std::size_t i = 0; i < f.size(); ++i) {
         if (!reduction_.include_longitudinal && modes.kind[i] != BeamModeKind::Vertical) continue;
-        if (reduction_.mode_count == 0 && f[i] > reduction_.cutoff_Hz) continue;
+        if (reduction_.mode_count == 0 && !mode_within_cutoff(f[i], reduction_.cutoff_Hz)) continue;
         if (reduction_.mode_count > 0 && static_cast<int>(keep.size()) >= reduction_.mode_count) continue;
         keep.push_back(static_cast<int>(i));
       }
       const bool enough =
-          reduction_.mode_count > 0 ? static_cast<int>(keep.size()) >= wanted : f.back() > reduction_.cutoff_Hz;
+          reduction_.mode_count > 0 ? static_cast<int>(keep.size()) >= wanted : !mode_within_cutoff(f.back(), reduction_.cutoff_Hz);
       if (enough || options.count >= beam.active_dof_count()) break;
       options.count = std::min(beam.active_dof_count(), 2 * options.count);
     }

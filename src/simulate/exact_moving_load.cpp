@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "vbi/beam/element.hpp"
+#include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/moment_influence_line.hpp"
 #include "vbi/beam/spd_solver.hpp"
@@ -186,7 +187,7 @@ void ExactModel::build_modes() {
     Eigen::Index kept = phi.cols();
     if (r.enabled && r.mode_count > 0) kept = std::min<Eigen::Index>(kept, r.mode_count);
     if (r.enabled && r.mode_count == 0) {
-      kept = static_cast<Eigen::Index>(std::count_if(f_Hz.begin(), f_Hz.end(), [&](double f) { return f <= r.cutoff_Hz; }));
+      kept = static_cast<Eigen::Index>(std::count_if(f_Hz.begin(), f_Hz.end(), [&](double f) { return mode_within_cutoff(f, r.cutoff_Hz); }));
     }
     if (kept == 0) throw ExactMethodError("the beam has no vertical mode to keep: raise beam.reduction.modes or cutoff");
     phi.conservativeResize(Eigen::NoChange, kept);
@@ -206,12 +207,12 @@ void ExactModel::build_modes() {
     const auto f = modes.frequencies_Hz();
     for (std::size_t i = 0; i < f.size(); ++i) {
       if (modes.kind[i] != BeamModeKind::Vertical) continue;
-      if (r.enabled && r.mode_count == 0 && f[i] > r.cutoff_Hz) continue;
+      if (r.enabled && r.mode_count == 0 && !mode_within_cutoff(f[i], r.cutoff_Hz)) continue;
       if (r.enabled && r.mode_count > 0 && static_cast<int>(keep.size()) >= r.mode_count) continue;
       keep.push_back(static_cast<int>(i));
     }
     const bool enough = !r.enabled || (r.mode_count > 0 ? static_cast<int>(keep.size()) >= r.mode_count
-                                                         : !f.empty() && f.back() > r.cutoff_Hz);
+                                                         : !f.empty() && !mode_within_cutoff(f.back(), r.cutoff_Hz));
     if (enough || options.count >= n_active) break;
     options.count = std::min(n_active, 2 * options.count);
   }
@@ -279,18 +280,29 @@ void ExactModel::check_restrained() const {
 }
 
 void ExactModel::build_complex_modes() {
-  const Eigen::MatrixXd d = phi.transpose() * (beam.damping() * phi);
+  const Eigen::Index n = phi.cols();
+  const std::string dampers = damper_list(beam.description());
+  // Without dampers and foundation springs the damping is α M + β K: the modes diagonalise it
+  // by construction, with 2 ζ_k ω_k = α + β ω_k². That is decided from the model, not from the
+  // rounding of Φᵀ C Φ, whose cross terms grow like ε ‖K‖ / ω_k² with the mesh (1e-7 of the
+  // modal damping at 200 elements a span) and would refuse fine meshes.
+  const bool proportional = dampers.empty();
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  if (proportional) {
+    for (Eigen::Index k = 0; k < n; ++k) d(k, k) = beam.rayleigh().alpha_per_s + beam.rayleigh().beta_s * omega(k) * omega(k);
+  } else {
+    d = phi.transpose() * (beam.damping() * phi);
+  }
   const double dmax = d.diagonal().cwiseAbs().maxCoeff();
-  const Eigen::Index n = d.rows();
   double coupling = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) {
       if (i != j) coupling = std::max(coupling, std::abs(d(i, j)));
     }
   }
-  // Rounding in Φᵀ C Φ is ~1e-15 of the largest modal damping; a real coupling is far above.
+  // With dampers or springs under a stiffness-proportional part the coupling is real (of the
+  // order of the damping itself); 1e-9 of the largest modal damping lies far above rounding.
   if (coupling > 1e-9 * dmax && coupling > 0.0) {
-    const std::string dampers = damper_list(beam.description());
     throw ExactMethodError(fmt::format(
         "integrator.method = \"exact\" needs damping that the beam's modes diagonalise (Rayleigh damping or modal "
         "ratios of a beam without dampers or foundation springs); here the damping couples the modes (largest "
@@ -340,6 +352,13 @@ void ExactModel::drop_unseen_modes() {
   std::vector<std::size_t> keep;
   for (std::size_t e = 0; e < cmodes.size(); ++e) {
     if (seen[static_cast<std::size_t>(cmodes[e].mode)] != 0) keep.push_back(e);
+  }
+  // Probes that see no mode at all (a deflection on a rigid support is zero at every instant)
+  // still run on the lowest mode, so that every segment has a closed form to evaluate.
+  if (keep.empty()) {
+    for (std::size_t e = 0; e < cmodes.size(); ++e) {
+      if (cmodes[e].mode == cmodes.front().mode) keep.push_back(e);
+    }
   }
   if (keep.size() == cmodes.size()) return;
   std::vector<ComplexMode> kept;
@@ -430,7 +449,7 @@ void ExactModel::build_probes() {
     if (p.cutoff_Hz > 0.0) {
       plan.modes_counted = 0;
       for (Eigen::Index k = 0; k < plan.on_modes.size(); ++k) {
-        if (f_Hz[static_cast<std::size_t>(k)] > p.cutoff_Hz) {
+        if (!mode_within_cutoff(f_Hz[static_cast<std::size_t>(k)], p.cutoff_Hz)) {
           plan.on_modes(k) = 0.0;
         } else {
           ++plan.modes_counted;
@@ -781,7 +800,7 @@ void ExactRun::build_segment(double h) {
     }
   }
   // Per probe: the real polynomial part and the exponential amplitudes.
-  const int width = *std::max_element(terms_.begin(), terms_.end());
+  const int width = terms_.empty() ? 0 : *std::max_element(terms_.begin(), terms_.end());
   for (std::size_t k = 0; k < m_.probes.size(); ++k) {
     const ProbePlan& plan = m_.probes[k];
     std::vector<double>& q = q_[k];
