@@ -517,8 +517,9 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
       rail.trains.push_back(std::move(*train));
     }
     if (r.has("hslm_b") && !wants_hslm_b) r.fail("hslm_b", "trains does not list \"HSLM-B\"");
-  } else if (spec.beam.spans.size() == 1 && spec.beam.spans.front().length_m < 7.0) {
-    // Table 6.4: a simple span under 7 m is checked with HSLM-B.
+  } else if (spec.beam.spans.size() == 1 && spec.beam.spans.front().length_m < 7.0 * (1.0 - 1e-9)) {
+    // Table 6.4: a simple span under 7 m is checked with HSLM-B. 7 m itself is HSLM-A's, and so
+    // is a span within 1e-9 of it (a unit's rounding: "700 cm" reads as 7.000000000000001 m).
     if (!r.has("hslm_b")) {
       r.fail_here(fmt::format(": a single span of {} m (under 7 m) is checked with HSLM-B (EN 1991-2 Table 6.4). {}; "
                               "or list the trains to run in trains = [...]",

@@ -1,5 +1,6 @@
 #include "vbi/rail/damping.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace vbi {
@@ -36,7 +37,10 @@ double en1991_2_interaction_damping(double L) {
   if (!(L > 0.0)) throw std::invalid_argument("the span must be positive");
   if (L >= 30.0) return 0.0;
   const double percent = (0.0187 * L - 0.00064 * L * L) / (1.0 - 0.0441 * L - 0.0044 * L * L + 0.000255 * L * L * L);
-  return percent / 100.0;
+  // The formula's numerator changes sign at L = 0.0187 / 0.00064 = 29.2 m, before the 30 m where
+  // the code stops adding: from there to 30 m it would take damping away (down to −0.006 %).
+  // Fig. 6.15 shows an addition that falls to zero; it stays at zero (the safe side).
+  return std::max(percent, 0.0) / 100.0;
 }
 
 }  // namespace vbi

@@ -119,5 +119,26 @@ TEST(RailEdges, DeckPointOnASupportIsRefusedWithTheKey) {
   EXPECT_GT(number_at(inside, "/max_acc_m_per_s2"), 0.0);
 }
 
+// EN 1991-2 Table 6.4 checks a simple span under 7 m with HSLM-B, from 7 m on with HSLM-A. The
+// rule has a side (7 m is HSLM-A's) and a tolerance (1e-9 relative): a span that is 7 m up to
+// rounding (a length computed elsewhere and pasted with 15 digits, 7 − 1e-14 m) is 7 m, as are
+// the unit spellings of it; 6.99 m asks for HSLM-B's N and d.
+TEST(RailEdges, SevenMetreSpanIsHslmAsWhateverItsUnit) {
+  int i = 0;
+  for (const char* span : {"7 m", "700 cm", "0.007 km", "7000 mm", "6.99999999999999 m", "7.00000000000001 m"}) {
+    const fs::path dir = fresh("vbi_rail_edges_", fmt::format("span_{}", i++));
+    const Result r = run_vbi("rail " + case_path("rail_ss_20m.toml") + " -q -o " + dir.string() +
+                             fmt::format(" --set 'beam.spans[0].length=\"{}\"' --set 'rail.deck=[\"3.5 m\"]'", span) +
+                             " --set 'rail.speeds=\"60 m/s:60 m/s:1\"'");
+    ASSERT_EQ(r.exit_code, 0) << span << "\n" << r.output;
+    EXPECT_TRUE(read_json(dir / "summary.json").at("trains").contains("HSLM-A1")) << span;
+  }
+  const Result under = run_vbi("rail " + case_path("rail_ss_20m.toml") + " -q -o " +
+                               fresh("vbi_rail_edges_", "span_under").string() +
+                               " --set 'beam.spans[0].length=\"6.99 m\"' --set 'rail.deck=[\"3.5 m\"]'");
+  EXPECT_EQ(under.exit_code, 1) << under.output;
+  EXPECT_NE(under.output.find("HSLM-B"), std::string::npos) << under.output;
+}
+
 }  // namespace
 }  // namespace vbi::testing::cli

@@ -143,6 +143,24 @@ TEST(En1991Damping, InteractionDampingFormulaAtSeveralSpans) {
   EXPECT_EQ(en1991_2_interaction_damping(45.0), 0.0);
 }
 
+// Across the 30 m edge the addition is continuous and never negative: the formula's numerator
+// 0.0187 L − 0.00064 L² vanishes at 29.22 m, and between there and 30 m it would remove up to
+// 0.006 % of damping. Swept every 1 cm from 25 to 31 m: Δζ ≥ 0, non-increasing from its zero
+// on, and below 1e-6 (ratio) within 0.1 m of 30 m on either side, so no jump at the edge.
+TEST(En1991Damping, InteractionDampingFallsToZeroWithoutAJumpOrANegativeValueAt30m) {
+  double previous = en1991_2_interaction_damping(25.0);
+  for (int cm = 2501; cm <= 3100; ++cm) {
+    const double L = cm / 100.0, dz = en1991_2_interaction_damping(L);
+    EXPECT_GE(dz, 0.0) << "L = " << L;
+    EXPECT_LE(dz, previous + 1e-15) << "L = " << L;
+    if (std::abs(L - 30.0) <= 0.1) {
+      EXPECT_LT(dz, 1e-6) << "L = " << L;
+    }
+    previous = dz;
+  }
+  EXPECT_EQ(en1991_2_interaction_damping(29.5), 0.0);
+}
+
 TEST(En1991DynamicFactors, Phi2AndPhi3WithTheirBounds) {
   // LΦ = 10: √10 − 0.2 = 2.962278; Φ₂ = 1.44 / 2.962278 + 0.82, Φ₃ = 2.16 / 2.962278 + 0.73.
   EXPECT_NEAR(en1991_2_phi2(10.0), 1.44 / 2.9622777 + 0.82, 1e-7);
