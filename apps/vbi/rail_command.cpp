@@ -226,11 +226,12 @@ SimulationSpec point_simulation(const RailSetup& s, const Train& train, double s
   return make_simulation(c, *s.beam);
 }
 
-std::string point_hash(const std::string& text, std::vector<std::string> overrides, const Train& train, double speed) {
+/// A run's record hash: the case as loaded (its text, overrides and the bytes of the files it
+/// reads: CaseInfo::content_hash), the train's axles and the speed.
+std::string point_hash(const CaseInfo& info, const Train& train, double speed) {
   std::string axles = fmt::format("rail point: {} at {:.17g} m/s:", train.name, speed);
   for (const auto& a : train.axles) axles += fmt::format(" {:.17g}/{:.17g}", a.behind_first_m, a.force_N);
-  overrides.push_back(axles);
-  return case_content_hash(text, overrides);
+  return case_content_hash(info.content_hash, {axles});
 }
 
 RailPoint run_point(const RailSetup& s, const ExactModalBasis& basis, const Train& train, double speed) {
@@ -413,7 +414,11 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<TrainResult>
   j["status"] = interrupted ? "interrupted" : failed ? "failed" : "ok";
   j["case"]["file"] = s.spec.info.source_file;
   j["case"]["title"] = s.spec.info.title;
-  j["case"]["hash"] = s.spec.info.content_hash;
+  j["case"]["hash"] = s.spec.info.content_hash;  // with the bytes of the files it reads
+  j["case"]["inputs"] = Json::array();
+  for (const CaseInput& in : s.spec.info.inputs) {
+    j["case"]["inputs"].push_back({{"key", in.key}, {"path", in.path}, {"hash", in.content_hash}});
+  }
   const std::size_t listed = std::min<std::size_t>(s.frequencies_Hz.size(), 10);
   j["frequencies_Hz"] = std::vector<double>(s.frequencies_Hz.begin(), s.frequencies_Hz.begin() + listed);
   j["acceleration_cutoff_Hz"] = s.cutoff_Hz;
@@ -649,7 +654,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
     for (std::size_t k = next++; k < total && !stop_requested(); k = next++) {
       const std::size_t t = k / n_speeds, j = k % n_speeds;
       // Each run's record: the case text and overrides, the train's axles and the speed name it.
-      const std::string hash = point_hash(text, o.overrides, trains[t], s.speeds_m_per_s[j]);
+      const std::string hash = point_hash(s.spec.info, trains[t], s.speeds_m_per_s[j]);
       const fs::path record_file = sweep_record_path(dir, k);
       const auto previous = resume ? read_sweep_record(record_file) : std::nullopt;
       if (previous && previous->case_hash == hash && previous->vbi_version == version() &&
@@ -676,7 +681,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
               values.push_back({fmt::format("static_defl_{}_m", i), w0});
             }
             for (std::size_t i = 0; i < p.moment.size(); ++i) values.push_back({fmt::format("moment_{}_Nm", i), p.moment[i]});
-            write_sweep_record(record_file, {hash, version(), p.status, p.message, values});
+            write_sweep_record(record_file, {hash, version(), p.status, p.message, values, s.spec.info.inputs});
           } catch (const std::exception& e) {
             ++unsaved;
             const std::lock_guard guard(print_mutex);

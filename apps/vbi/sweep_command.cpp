@@ -253,27 +253,37 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     for (std::size_t j = next++; j < mine.size() && !stop_requested(); j = next++) {
       const std::size_t i = mine[j];
       const std::vector<std::string> overrides = point_overrides(o.overrides, *grid, i);
-      const std::string hash = case_content_hash(text, overrides);
+      // The point's inputs: its case text and overrides, and the bytes of the files it reads.
+      std::optional<CaseSpec> spec;
+      std::string load_error;
+      try {
+        spec = load_case_from_string(text, o.case_path, overrides);
+      } catch (const std::exception& e) {
+        load_error = e.what();
+      }
+      const std::string hash = spec ? spec->info.content_hash : case_content_hash(text, overrides);
       SweepOutcome out;
       const fs::path record_file = sweep_record_path(dir, i);
       // --resume: a finished run of this very case (same content hash) and vbi is not redone.
       // Numerical failures are finished too (they would fail again); interrupted runs have no
       // record, and points that did not load are redone (cheaply).
       const auto previous = sw.resume ? read_sweep_record(record_file) : std::nullopt;
-      if (previous && previous->case_hash == hash && previous->vbi_version == version() &&
+      if (spec && previous && previous->case_hash == hash && previous->vbi_version == version() &&
           (previous->status == "ok" || previous->status == "failed")) {
         out = {previous->status, previous->message, previous->scalars};
         ++reused;
       } else {
         try {
-          const RunSummary s = run_point(load_case_from_string(text, o.case_path, overrides));
+          if (!spec) throw std::runtime_error(load_error);
+          const RunSummary s = run_point(*spec);
           out = {to_string(s.status), s.message, summary_scalars(s)};
         } catch (const std::exception& e) {
           out = {"error", e.what(), {}};
         }
         if (out.status != to_string(RunStatus::Interrupted)) {
           try {
-            write_sweep_record(record_file, {hash, version(), out.status, out.message, out.scalars});
+            write_sweep_record(record_file, {hash, version(), out.status, out.message, out.scalars,
+                                             spec ? spec->info.inputs : std::vector<CaseInput>{}});
           } catch (const std::exception& e) {
             // The run's result stands; only --resume and a merge lose it. Said now, and in the exit code.
             ++unsaved_records;
@@ -369,10 +379,12 @@ int merge_sweep(const CommonOptions& o, const SweepOptions& sw) {
     fmt::print(stderr, "error: {} (the case the shards ran; give it: vbi sweep CASE --vary ... --merge DIRS)\n", e.what());
     return exit_bad_input;
   }
-  if (case_content_hash(text, reference.set) != reference.case_hash) {
-    fmt::print(stderr, "error: {} has changed since the shards ran (its hash with the --set overrides was {}, it is {}); "
-                       "rerun the shards with --resume, which redoes only the changed points\n",
-               reference.case_path, reference.case_hash, case_content_hash(text, reference.set));
+  // The case and the files it reads (axles, profile) as they are now.
+  if (const std::string now = case_input_hash(text, reference.case_path, reference.set); now != reference.case_hash) {
+    fmt::print(stderr, "error: {} has changed since the shards ran (the hash of its text, its --set overrides and the "
+                       "files it reads was {}, it is {}); rerun the shards with --resume, which redoes only the changed "
+                       "points\n",
+               reference.case_path, reference.case_hash, now);
     return exit_bad_input;
   }
   const auto grid = parse_grid(reference.vary);
@@ -394,7 +406,7 @@ int merge_sweep(const CommonOptions& o, const SweepOptions& sw) {
   std::vector<std::string> refused_records;
   for (std::size_t i = 0; i < total; ++i) {
     const std::size_t k = i % reference.shards + 1;
-    const std::string hash = case_content_hash(text, point_overrides(reference.set, *grid, i));
+    const std::string hash = case_input_hash(text, reference.case_path, point_overrides(reference.set, *grid, i));
     bool found = false;
     for (std::size_t d = 0; d < plans.size() && !found; ++d) {
       if (plans[d].shard != k) continue;

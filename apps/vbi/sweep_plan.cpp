@@ -50,7 +50,7 @@ SweepPlan make_sweep_plan(const std::string& case_path, const std::string& case_
   std::error_code ec;
   const auto absolute = std::filesystem::absolute(case_path, ec);
   p.case_path = ec ? case_path : absolute.lexically_normal().string();
-  p.case_hash = case_content_hash(case_text, set);
+  p.case_hash = case_input_hash(case_text, case_path, set);  // with the bytes of the files it reads
   p.set = set;
   p.vary = vary;
   p.points = SweepGrid(std::move(axes)).size();

@@ -12,9 +12,9 @@
 namespace vbi::cli {
 
 namespace {
-// Version 2 added the checksum line, version 3 the vbi version; older records are not reused
-// (their runs are redone).
-constexpr const char* kHeader = "vbi-sweep-run 3";
+// Version 2 added the checksum line, version 3 the vbi version, version 4 the input files
+// (their bytes entered the hash since); older records are not reused (their runs are redone).
+constexpr const char* kHeader = "vbi-sweep-run 4";
 constexpr const char* kEnd = "end";
 
 }  // namespace
@@ -41,6 +41,13 @@ void write_sweep_record(const std::filesystem::path& file, const SweepRecord& r)
   }
   std::string text =
       fmt::format("{}\nvbi {}\nhash {}\nstatus {}\nmessage {}\n", kHeader, r.vbi_version, r.case_hash, r.status, message);
+  for (const auto& in : r.inputs) {
+    std::string path = in.path;
+    for (char& c : path) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    text += fmt::format("input {} {} {}\n", in.key, in.content_hash, path);
+  }
   for (const auto& s : r.scalars) text += fmt::format("scalar {} {:.17g}\n", s.name, s.value);
   text += "check " + record_checksum(text) + "\n";
   text += kEnd;
@@ -85,6 +92,12 @@ std::optional<SweepRecord> parse_sweep_record(std::string_view text) {
       r.status = rest;
     } else if (key == "message") {
       r.message = rest;
+    } else if (key == "input") {
+      std::istringstream fields(rest);
+      CaseInput input;
+      if (!(fields >> input.key >> input.content_hash)) return std::nullopt;
+      std::getline(fields >> std::ws, input.path);
+      r.inputs.push_back(input);
     } else if (key == "scalar") {
       std::istringstream values(rest);
       SummaryScalar s;

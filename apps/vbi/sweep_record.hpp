@@ -23,6 +23,8 @@ struct SweepRecord {
   std::string status;  ///< "ok", "failed", ...
   std::string message;
   std::vector<SummaryScalar> scalars;
+  /// The files the run's case read, whose bytes case_hash covers ("input KEY HASH PATH" lines).
+  std::vector<CaseInput> inputs;
 };
 
 [[nodiscard]] std::filesystem::path sweep_record_path(const std::filesystem::path& sweep_dir, std::size_t index);

@@ -50,6 +50,7 @@ Train read_axle_file(const std::string& path, const std::string& case_file) {
   if (!in) throw CaseError(SourceLocation{file, 0, 0}, "", "cannot open the axle file");
   Train train;
   train.name = p.stem().string();
+  train.source_file = file;
   std::string line;
   int number = 0;
   bool header = false;

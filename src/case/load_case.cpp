@@ -44,6 +44,16 @@ std::string fnv1a_hex(std::string_view text, const std::vector<std::string>& ove
   return fmt::format("{:016x}", h);
 }
 
+// FNV-1a 64 of a file's bytes ("unreadable" when it cannot be read: the hash then changes
+// when it can again).
+std::string file_content_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "unreadable";
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return fnv1a_hex(bytes.str(), {});
+}
+
 // ---- --set overrides ---------------------------------------------------------------
 
 struct PathSegment {
@@ -421,7 +431,7 @@ std::string unknown_train_message(const std::string& name) {
                      hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint));
 }
 
-MovingLoadSpec read_load(TableReader& l) {
+MovingLoadSpec read_load(TableReader& l, std::vector<CaseInput>& inputs) {
   MovingLoadSpec load;
   const std::string kind = l.choice_or("kind", {"force", "mass", "train"}, "force");
   load.path.speed_m_per_s = l.quantity("speed", dim::speed, Range::positive());
@@ -462,6 +472,7 @@ MovingLoadSpec read_load(TableReader& l) {
       }
     } else {
       train = detail::read_axle_file(l.string_or("axles", ""), l.file().file);
+      inputs.push_back({l.key_path("axles"), train.source_file, {}});
     }
     if (l.has("hslm_b") && !is_hslm_b(train.name)) l.fail("hslm_b", "only for train = \"HSLM-B\"");
     load.forces = train.moving_forces();
@@ -718,7 +729,7 @@ CaseSpec read_case(const toml::table& root, const SourceLocation& file) {
     spec.modes.method = m->enum_or("method", mode_method_names, ModeMethod::Automatic);
     m->finish();
   }
-  if (auto l = top.table("load")) spec.load = read_load(*l);
+  if (auto l = top.table("load")) spec.load = read_load(*l, spec.info.inputs);
   const bool vehicles = top.has("vehicles");
   if (auto i = top.table("integrator")) {
     read_integrator(*i, spec, vehicles);
@@ -728,7 +739,10 @@ CaseSpec read_case(const toml::table& root, const SourceLocation& file) {
     read_integrator(defaults, spec, vehicles);
   }
   if (auto o = top.table("output")) read_output(*o, spec.output);
-  if (auto p = top.table("profile")) spec.profile = detail::read_profile(*p, file);
+  if (auto p = top.table("profile")) {
+    spec.profile = detail::read_profile(*p, file);
+    if (spec.profile->kind == profile::ProfileKind::File) spec.info.inputs.push_back({p->key_path("file"), spec.profile->file, {}});
+  }
   if (top.has("vehicles")) {  // multibody vehicles on the beam: vehicle_reader.hpp
     if (spec.load) top.fail("load", "give either [load] or [[vehicles]], not both");
     spec.vehicles = detail::read_vehicle_case(top, file, spec.beam.spans.front().length_m / 2,
@@ -811,7 +825,16 @@ CaseSpec load_case_from_string(std::string_view toml_text, const std::string& na
   CaseSpec spec = read_case(root, file);
   spec.info.source_file = name;
   spec.info.overrides = overrides;
-  spec.info.content_hash = case_content_hash(toml_text, overrides);
+  // The hash covers the bytes of every file the case read, not their names: an axle or
+  // profile CSV edited after a run changes it. (Hashed after the parse: a file edited between
+  // the two reads is caught by the next run, not this one.) A case that reads no file keeps
+  // the hash of its text and overrides alone.
+  std::vector<std::string> hashed = overrides;
+  for (CaseInput& in : spec.info.inputs) {
+    in.content_hash = file_content_hash(in.path);
+    hashed.push_back(fmt::format("\n--input {} {}", in.key, in.content_hash));
+  }
+  spec.info.content_hash = case_content_hash(toml_text, hashed);
   if (spec.info.title.empty()) spec.info.title = std::filesystem::path(name).stem().string();
   return spec;
 }
@@ -846,6 +869,14 @@ CaseSpec load_case(const std::string& path, const std::vector<std::string>& over
 
 std::string case_content_hash(std::string_view toml_text, const std::vector<std::string>& overrides) {
   return fnv1a_hex(toml_text, overrides);
+}
+
+std::string case_input_hash(std::string_view toml_text, const std::string& name, const std::vector<std::string>& overrides) {
+  try {
+    return load_case_from_string(toml_text, name, overrides).info.content_hash;
+  } catch (const CaseError&) {
+    return case_content_hash(toml_text, overrides);
+  }
 }
 
 }  // namespace vbi

@@ -74,6 +74,15 @@ SweepAxis parse_sweep_axis(const std::string& text) {
 
 SweepGrid::SweepGrid(std::vector<SweepAxis> axes) : axes_(std::move(axes)) {
   if (axes_.empty()) throw std::invalid_argument("a sweep needs at least one varied key");
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (axes_[i].key == axes_[j].key) {
+        throw std::invalid_argument(fmt::format("--vary {} is given twice: vary each key once (a list of values, or "
+                                                "START:STOP:COUNT)",
+                                                axes_[i].key));
+      }
+    }
+  }
   size_ = 1;
   for (const SweepAxis& a : axes_) {
     if (a.values.empty() || a.values.size() != a.numeric.size()) {

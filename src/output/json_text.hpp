@@ -24,6 +24,9 @@ inline Json case_json(const CaseInfo& info) {
   j["title"] = info.title;
   j["hash"] = info.content_hash;
   j["overrides"] = info.overrides;
+  // The files the case read, whose bytes the hash covers (none: an empty list).
+  j["inputs"] = Json::array();
+  for (const CaseInput& in : info.inputs) j["inputs"].push_back({{"key", in.key}, {"path", in.path}, {"hash", in.content_hash}});
   return j;
 }
 

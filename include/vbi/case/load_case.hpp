@@ -23,9 +23,16 @@ namespace vbi {
 /// CaseError naming the file.
 [[nodiscard]] std::string read_case_text(const std::string& path);
 
-/// CaseInfo::content_hash of that text with those overrides (FNV-1a 64, hex): what a sweep's
-/// run records carry, so that a record from another version of the case is known without
-/// loading the case again.
+/// FNV-1a 64 (hex) of that text with those overrides alone: CaseInfo::content_hash of a case
+/// that reads no other file. A case that reads files (axles, a profile) hashes their bytes
+/// too: use case_input_hash for anything that stands for "the same inputs".
 [[nodiscard]] std::string case_content_hash(std::string_view toml_text, const std::vector<std::string>& overrides);
+
+/// CaseInfo::content_hash of the case as loaded from that text with those overrides: the text,
+/// the overrides and the bytes of every file it reads. What run records, --resume and sweep
+/// merge compare. When the case does not load, case_content_hash of the text (such a point is
+/// redone, never reused).
+[[nodiscard]] std::string case_input_hash(std::string_view toml_text, const std::string& name,
+                                          const std::vector<std::string>& overrides);
 
 }  // namespace vbi

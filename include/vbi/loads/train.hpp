@@ -21,6 +21,8 @@ struct Train {
   /// The regular spacing of its axle groups, which sets the resonance speeds v = f₁ D / i:
   /// the coach length D of HSLM-A, the spacing d of HSLM-B; unknown for a file's train.
   std::optional<double> regular_spacing_m;
+  /// The axle file it was read from (resolved path), empty for a built-in train.
+  std::string source_file;
 
   /// From the first axle to the last.
   [[nodiscard]] double length_m() const;
