@@ -630,9 +630,21 @@ void read_integrator(TableReader& t, CaseSpec& spec, bool vehicles) {
       if (t.has(key)) t.fail(key, "not used by method = \"exact\" (it does not step in time)");
     }
   }
+  const bool implicit = o.method == IntegrationMethod::Bdf || o.method == IntegrationMethod::GeneralizedAlpha;
+  if (o.method == IntegrationMethod::GeneralizedAlpha) {
+    for (const char* key : {"nonlinear", "max_order", "anderson_depth"}) {
+      if (t.has(key)) t.fail(key, "not used by method = \"alpha\" (one-step, second order, Newton)");
+    }
+  } else if (t.has("rho_infinity")) {
+    t.fail("rho_infinity", "only for method = \"alpha\" (its numerical damping)");
+  }
   o.nonlinear = t.enum_or("nonlinear", nonlinear_solver_names,
-                          o.method == IntegrationMethod::Bdf ? NonlinearSolverKind::Newton : NonlinearSolverKind::FixedPoint);
+                          implicit ? NonlinearSolverKind::Newton : NonlinearSolverKind::FixedPoint);
   o.linear = t.enum_or("linear", linear_solver_names, LinearSolverKind::SystemProvided);
+  if (o.method == IntegrationMethod::GeneralizedAlpha && o.linear == LinearSolverKind::SparseKlu) {
+    t.fail("linear", "method = \"alpha\" solves with the system's structured Newton (\"structured\") or a dense "
+                     "Jacobian (\"dense\"), not KLU");
+  }
   if (o.method == IntegrationMethod::Bdf && o.nonlinear == NonlinearSolverKind::FixedPoint) {
     t.fail("nonlinear", "BDF is for stiff problems and needs \"newton\"");
   }
@@ -645,6 +657,7 @@ void read_integrator(TableReader& t, CaseSpec& spec, bool vehicles) {
   o.max_order =
       static_cast<int>(t.integer_or("max_order", defaults.max_order, 1, o.method == IntegrationMethod::Adams ? 12 : 5));
   o.anderson_depth = static_cast<int>(t.integer_or("anderson_depth", defaults.anderson_depth, 0, 10));
+  o.rho_infinity = t.quantity_or("rho_infinity", dim::dimensionless, defaults.rho_infinity, Range::closed(0.0, 1.0));
   o.max_steps = t.integer_or("max_steps", defaults.max_steps, 1, std::numeric_limits<long long>::max());
   spec.restart_at_nodes = t.boolean_or("restart_at_nodes", true);
   t.finish();

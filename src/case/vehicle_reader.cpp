@@ -259,7 +259,8 @@ VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec, const BeamMo
   sim.restart_at_nodes = spec.restart_at_nodes;
   for (const VehicleSpec& v : sim.vehicles) {
     for (const WheelSpec& w : v.wheels) {
-      if (is_rigid(w.law) && sim.integrator.method == IntegrationMethod::Bdf &&
+      if (is_rigid(w.law) &&
+          (sim.integrator.method == IntegrationMethod::Bdf || sim.integrator.method == IntegrationMethod::GeneralizedAlpha) &&
           sim.integrator.linear == LinearSolverKind::SystemProvided) {
         throw CaseError(where, "integrator.linear",
                         ": rigid wheel contact couples the wheel forces algebraically, which vbi's structured "

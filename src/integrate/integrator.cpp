@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "sundials_handles.hpp"
+#include "vbi/integrate/generalized_alpha.hpp"
 
 namespace vbi {
 
@@ -93,6 +94,8 @@ struct Integrator::Impl {
   std::exception_ptr callback_error;
   std::string last_message;
   Eigen::SparseMatrix<double> jacobian;
+  // method = GeneralizedAlpha: the one-step method of vbi's own, in place of CVODE.
+  std::unique_ptr<GeneralizedAlphaStepper> alpha;
 
   Impl(OdeSystem& sys, const IntegratorOptions& opts) : system(sys), options(opts) {}
 
@@ -339,6 +342,18 @@ Integrator::Integrator(OdeSystem& system, double t0, const Vector& y0, const Int
     throw IntegrationError("Integrator", -22, t0, 0.0,
                            "method \"exact\" does not step in time: run it through run_simulation (moving forces)");
   }
+  if (options.method == IntegrationMethod::GeneralizedAlpha) {
+    GeneralizedAlphaOptions a;
+    a.rho_infinity = options.rho_infinity;
+    a.rtol = options.rtol;
+    a.atol = options.atol * system.tolerance_scales();
+    a.max_step = options.max_step;
+    a.initial_step = options.initial_step;
+    a.max_steps = options.max_steps;
+    a.system_solver = options.linear == LinearSolverKind::SystemProvided;
+    impl_->alpha = std::make_unique<GeneralizedAlphaStepper>(system, t0, y0, a);
+    return;
+  }
   impl_->create(t0, y0);
 }
 
@@ -346,6 +361,7 @@ Integrator::~Integrator() = default;
 
 AdvanceResult Integrator::advance(double t_out, double t_stop, bool single_step) {
   Impl& s = *impl_;
+  if (s.alpha) return s.alpha->advance(t_out, t_stop, single_step);
   if (std::isfinite(t_stop)) s.check(CVodeSetStopTime(s.mem.get(), t_stop), "CVodeSetStopTime");
   sunrealtype t_reached = s.t;
   const int flag = CVode(s.mem.get(), t_out, s.ny.get(), &t_reached, single_step ? CV_ONE_STEP : CV_NORMAL);
@@ -361,6 +377,10 @@ AdvanceResult Integrator::advance(double t_out, double t_stop, bool single_step)
 
 void Integrator::reinit(double t, const Vector& y) {
   Impl& s = *impl_;
+  if (s.alpha) {
+    s.alpha->reinit(t, y);
+    return;
+  }
   IntegratorStats done = s.current_stats();
   done.restarts = 1;
   s.previous += done;
@@ -371,8 +391,8 @@ void Integrator::reinit(double t, const Vector& y) {
   s.check(CVodeReInit(s.mem.get(), t, s.ny.get()), "CVodeReInit");
 }
 
-double Integrator::time() const { return impl_->t; }
-const Vector& Integrator::state() const { return impl_->y; }
+double Integrator::time() const { return impl_->alpha ? impl_->alpha->time() : impl_->t; }
+const Vector& Integrator::state() const { return impl_->alpha ? impl_->alpha->state() : impl_->y; }
 
 Vector Integrator::dense_output(double t, int k) const {
   Vector out;
@@ -382,6 +402,10 @@ Vector Integrator::dense_output(double t, int k) const {
 
 void Integrator::dense_output(double t, int k, Vector& out) const {
   Impl& s = *impl_;
+  if (s.alpha) {
+    s.alpha->dense_output(t, k, out);
+    return;
+  }
   if (!s.dky) {
     s.dky_buffer.resize(s.y.size());
     s.dky.reset(N_VMake_Serial(s.dky_buffer.size(), s.dky_buffer.data(), s.ctx.get()));
@@ -392,6 +416,10 @@ void Integrator::dense_output(double t, int k, Vector& out) const {
 
 void Integrator::weighted_local_errors(Vector& out) const {
   Impl& m = *impl_;
+  if (m.alpha) {
+    m.alpha->weighted_local_errors(out);
+    return;
+  }
   if (!m.local_error) {  // called after every step by the run loop: no allocation after the first
     const Eigen::Index n = m.system.size();
     m.local_error_buffer.resize(n);
@@ -405,18 +433,25 @@ void Integrator::weighted_local_errors(Vector& out) const {
 }
 
 int Integrator::last_order() const {
+  if (impl_->alpha) return impl_->alpha->last_order();
   int q = 0;
   CVodeGetLastOrder(impl_->mem.get(), &q);
   return q;
 }
 
 std::vector<int> Integrator::events_found() const {
+  if (impl_->alpha) return impl_->alpha->events_found();
   std::vector<int> found(static_cast<std::size_t>(impl_->system.event_count()), 0);
   if (!found.empty()) impl_->check(CVodeGetRootInfo(impl_->mem.get(), found.data()), "CVodeGetRootInfo");
   return found;
 }
 
 IntegratorStats Integrator::stats() const {
+  if (impl_->alpha) {
+    IntegratorStats s = impl_->alpha->stats();
+    s.max_order_used = 2;
+    return s;
+  }
   IntegratorStats total = impl_->previous;
   total += impl_->current_stats();
   total.max_order_used = std::max(total.max_order_used, impl_->max_order_seen);

@@ -15,6 +15,9 @@ std::string hint_for(const IntegratorOptions& options) {
     return "the problem may be stiff for the Adams method: try integrator.method = \"bdf\", a coarser mesh, "
            "or [beam.reduction]";
   }
+  if (options.method == IntegrationMethod::GeneralizedAlpha) {
+    return "try a smaller integrator.max_step, another rtol, or integrator.method = \"bdf\"";
+  }
   return "try a smaller integrator.max_step or looser tolerances";
 }
 

@@ -39,7 +39,8 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
       if (is_rigid(vehicles_[k].wheels[i].law)) rigid_wheels_.emplace_back(k, i);
     }
   }
-  if (!rigid_wheels_.empty() && spec_.integrator.method == IntegrationMethod::Bdf &&
+  if (!rigid_wheels_.empty() &&
+      (spec_.integrator.method == IntegrationMethod::Bdf || spec_.integrator.method == IntegrationMethod::GeneralizedAlpha) &&
       spec_.integrator.linear == LinearSolverKind::SystemProvided) {
     throw std::invalid_argument(
         "rigid wheel contact couples the wheel forces algebraically, which vbi's structured Newton solve does not "

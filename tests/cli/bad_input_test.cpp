@@ -298,7 +298,7 @@ const std::vector<BadInput> bad_inputs = {
      {{"method = \"adams\"", "method = \"rk4\""}},
      "",
      {"run"},
-     "error: CASE:23:10: integrator.method = \"rk4\": expected one of \"adams\", \"bdf\", \"exact\""},
+     "error: CASE:23:10: integrator.method = \"rk4\": expected one of \"adams\", \"bdf\", \"exact\", \"alpha\""},
     {"ExactMethodWithMovingMass",
      {{"kind = \"force\"", "kind = \"mass\"\nmass = \"349 kg\""}, {"force = \"349 kgf\"\n", ""},
       {"method = \"adams\"", "method = \"exact\""}},

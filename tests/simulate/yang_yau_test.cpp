@@ -178,7 +178,9 @@ void run_benchmark(bool rigid_wheel, double tolerance) {
 // and ~1e-6 (acceleration, from w_c). The bounds: mid-span within 2e-4 and the mass's
 // acceleration within 2e-3 of the peak. What remains is the case's own truncation (its modes
 // and tolerances), the FE beam, and the 1 kg of axle and wheel (2e-4 of M_v).
-TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolution) {
+// The shipped case (or it with `overrides`) against the 40-mode modal solution: the peak
+// mid-span deflection and the peak acceleration of the mass while it is on the bridge.
+void shipped_case_against_the_reference(const std::vector<std::string>& overrides, const char* label) {
   constexpr int reference_modes = 40;
   using Reference = ModalSprungMassOf<reference_modes>;
   const double t_on = L / v, dt = 1e-3;
@@ -193,7 +195,9 @@ TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolut
     w_ref = std::max(w_ref, std::abs(Reference::midspan(integrator.state())));
     a_ref = std::max(a_ref, std::abs(Reference::acceleration(i * dt, integrator.state())));
   }
-  const CaseSpec spec = load_case(std::string(VBI_SOURCE_DIR) + "/cases/yang_yau_1997.toml", {"output.interval=\"1 ms\""});
+  std::vector<std::string> sets{"output.interval=\"1 ms\""};
+  sets.insert(sets.end(), overrides.begin(), overrides.end());
+  const CaseSpec spec = load_case(std::string(VBI_SOURCE_DIR) + "/cases/yang_yau_1997.toml", sets);
   const BeamModel beam = BeamModel::build(spec.beam);
   const VehicleSimulationSpec sim = make_vehicle_simulation(spec, beam);
   testing::Collect history;
@@ -207,12 +211,25 @@ TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolut
     w = std::max(w, std::abs(row[wc]));
     a = std::max(a, std::abs(row[ac]));
   }
-  std::printf("[ measured ] yang_yau_1997.toml: mid-span max %.7e m (reference %.7e, %.2e), acceleration max %.6e m/s^2 "
+  std::printf("[ measured ] yang_yau_1997.toml (%s): mid-span max %.7e m (reference %.7e, %.2e), acceleration max %.6e m/s^2 "
               "(reference %.6e, %.2e); %ld steps, %ld RHS, %.4f s wall\n",
-              w, w_ref, std::abs(w - w_ref) / w_ref, a, a_ref, std::abs(a - a_ref) / a_ref, r.stats.steps,
+              label, w, w_ref, std::abs(w - w_ref) / w_ref, a, a_ref, std::abs(a - a_ref) / a_ref, r.stats.steps,
               r.stats.rhs_evaluations, r.wall_time_s);
   EXPECT_NEAR(w, w_ref, 2e-4 * w_ref);
   EXPECT_NEAR(a, a_ref, 2e-3 * a_ref);
+}
+
+TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolution) {
+  shipped_case_against_the_reference({}, "shipped, Adams");
+}
+
+// The generalised-α method (second order, its step set by accuracy) on the same case, with the
+// dense Jacobian its rigid wheel needs: within the same bounds at rtol = atol = 1e-5 (at 3e-5
+// the acceleration is 2.4e-3 off; at 1e-5 measured 1e-4, in about half the steps of Adams).
+TEST(YangYauBenchmark, AlphaMethodOnTheShippedCaseMeetsTheSameBounds) {
+  shipped_case_against_the_reference({"integrator.method=\"alpha\"", "integrator.linear=\"dense\"",
+                                      "integrator.rtol=1e-5", "integrator.atol=1e-5"},
+                                     "alpha, rtol 1e-5");
 }
 
 }  // namespace

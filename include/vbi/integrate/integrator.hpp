@@ -16,16 +16,21 @@
 namespace vbi {
 
 /// Exact: no time stepping at all, the closed-form modal solution of a linear beam under moving
-/// forces (simulate/exact_moving_load.hpp); the Integrator itself refuses it.
-enum class IntegrationMethod { Adams, Bdf, Exact };
+/// forces (simulate/exact_moving_load.hpp); the Integrator itself refuses it. GeneralizedAlpha:
+/// the one-step, second-order, A-stable method of structural dynamics with numerical damping
+/// ρ∞ (vbi/integrate/generalized_alpha.hpp); its step is set by accuracy, not by the stability
+/// of the stiff modes.
+enum class IntegrationMethod { Adams, Bdf, Exact, GeneralizedAlpha };
 enum class NonlinearSolverKind { FixedPoint, Newton };
 /// Linear solver inside Newton: a dense difference-quotient Jacobian, the system's sparse
 /// Jacobian factored by KLU, or the system's own structured solve (OdeSystem::solve_newton).
 enum class LinearSolverKind { DenseDifferenceQuotient, SparseKlu, SystemProvided };
 
 /// The case-file names ([integrator] method, nonlinear, linear) and summary.json's.
-inline constexpr EnumNames<IntegrationMethod, 3> integration_method_names{
-    {{IntegrationMethod::Adams, "adams"}, {IntegrationMethod::Bdf, "bdf"}, {IntegrationMethod::Exact, "exact"}}};
+inline constexpr EnumNames<IntegrationMethod, 4> integration_method_names{{{IntegrationMethod::Adams, "adams"},
+                                                                         {IntegrationMethod::Bdf, "bdf"},
+                                                                         {IntegrationMethod::Exact, "exact"},
+                                                                         {IntegrationMethod::GeneralizedAlpha, "alpha"}}};
 inline constexpr EnumNames<NonlinearSolverKind, 2> nonlinear_solver_names{
     {{NonlinearSolverKind::FixedPoint, "fixed_point"}, {NonlinearSolverKind::Newton, "newton"}}};
 inline constexpr EnumNames<LinearSolverKind, 3> linear_solver_names{{{LinearSolverKind::SystemProvided, "structured"},
@@ -47,6 +52,9 @@ struct IntegratorOptions {
   int max_order = 0;          ///< 0: method's maximum (12 Adams, 5 BDF)
   long max_steps = 100000000;  ///< per advance() call
   int anderson_depth = 0;     ///< fixed-point acceleration depth
+  /// GeneralizedAlpha: the spectral radius at infinite step (1: no numerical damping, 0: the
+  /// unresolved modes vanish in a few steps).
+  double rho_infinity = 0.5;
 };
 
 struct IntegratorStats {
