@@ -142,6 +142,10 @@ def _stats_rows(table, over):
     return header, out
 
 
+# How often a batch of points is tried on the cluster before vbi.sweep gives up on it.
+_DASK_ATTEMPTS = 3
+
+
 def _dask_task(case, points):
     # On a worker: case is the (source, text, overrides) that _dask_sweep scattered to it once.
     source, text, overrides = case
@@ -174,14 +178,30 @@ def _dask_sweep(client, case, points, progress):
     rows = [None] * total
     show = progress is None and _sys.stderr.isatty()
     finished = 0
+    # A point's own failure comes back as its row (status and message); an exception from a
+    # task is the cluster's (a worker lost with the task or the scattered case: KilledWorker,
+    # CancelledError). Such a batch is submitted again, with the case itself rather than the
+    # scattered copy, up to _DASK_ATTEMPTS times in all; then one exception names its points.
+    attempts = {s: 1 for s in starts}
+    lost = []
+    pending = distributed.as_completed(futures)
     try:
-        for future in distributed.as_completed(futures):
+        for future in pending:
             start = where[future.key]
             count = min(batch, total - start)
             try:
                 rows[start:start + count] = future.result()
-            except Exception as e:  # the task itself failed (its worker died too often, ...)
-                rows[start:start + count] = [("error", f"dask: {type(e).__name__}: {e}", [], [])] * count
+            except Exception as e:
+                if attempts[start] < _DASK_ATTEMPTS:
+                    attempts[start] += 1
+                    again = client.submit(_dask_task, case, points[start:start + count],
+                                          key=f"vbi-points-{token}-{start}-try{attempts[start]}", pure=False)
+                    where[again.key] = start
+                    futures.append(again)
+                    pending.add(again)
+                    continue
+                lost.append((start, count, e))
+                continue
             finished += count
             if progress is not None:
                 progress(finished, total)
@@ -195,4 +215,10 @@ def _dask_sweep(client, case, points, progress):
     finally:
         if show:
             print(file=_sys.stderr)
+    if lost:
+        indices = sorted(i for start, count, _ in lost for i in range(start, start + count))
+        start, count, e = lost[0]
+        raise RuntimeError(f"vbi.sweep: the Dask cluster lost grid points {indices} {_DASK_ATTEMPTS} times "
+                           f"(last: {type(e).__name__}: {e}); the other points finished. Rerun those points, or the "
+                           f"sweep on a healthier cluster") from e
     return rows

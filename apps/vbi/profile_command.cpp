@@ -70,6 +70,8 @@ int profile(const CommonOptions& o) {
       return exit_bad_input;
     }
     const BeamModel beam = BeamModel::build(spec.beam);
+    // The same sanity pass as vbi run (its --strict too): the profile is sampled along this beam.
+    if (report_warnings(o, physics_warnings_before(spec, beam))) return exit_bad_input;
     p = case_profile(spec, beam);
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

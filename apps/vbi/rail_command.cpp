@@ -106,7 +106,11 @@ std::vector<double> speed_grid(const RailCheckSpec& r, const std::vector<double>
   double to = r.speed_to_m_per_s.value_or(1.2 * r.max_line_speed_m_per_s);
   if (to < from) to = from;
   int count = r.speed_count;
-  if (count == 0) count = static_cast<int>(std::ceil((to - from) / max_step - 1e-9)) + 1;
+  if (count == 0) {
+    // The case reader refused a max_line_speed whose grid exceeds rail_max_speeds (read_rail).
+    const double estimate = std::ceil((to - from) / max_step - 1e-9) + 1;
+    count = static_cast<int>(std::clamp(estimate, 1.0, static_cast<double>(rail_max_speeds)));
+  }
   for (int i = 0; i < count; ++i) v.push_back(count == 1 ? from : from + (to - from) * i / (count - 1));
   for (const Train& t : r.trains) {
     const auto& D = t.regular_spacing_m;  // HSLM-A: D; HSLM-B: d; a file's train: unknown
@@ -603,9 +607,14 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
                  o.case_path);
       return exit_bad_input;
     }
+    // The sanity pass of vbi run (and its --strict) on the bridge the check runs.
+    if (report_warnings(o, physics_warnings_before(spec, BeamModel::build(spec.beam)))) return exit_bad_input;
     setup = setup_rail(std::move(spec));
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
+    return exit_bad_input;
+  } catch (const BeamError& e) {
+    fmt::print(stderr, "error: {}: {}\n", o.case_path, e.what());
     return exit_bad_input;
   }
   const RailSetup& s = *setup;
@@ -625,7 +634,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   }
   try {
     if (!resume) {
-      fs::remove_all(runs_dir);
+      remove_sweep_records(dir);  // only the records vbi wrote
       for (const char* f : {"envelope.csv", "summary.json", "report.md"}) fs::remove(dir / f);
     }
     make_dir(runs_dir);
@@ -697,9 +706,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
       }
     }
   };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
-  for (auto& th : threads) th.join();
+  (void)run_workers(jobs, total, worker);
   if (progress) fmt::print(stderr, "\n");
   const bool interrupted = stop_requested();
   for (auto& row : points) {

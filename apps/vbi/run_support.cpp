@@ -1,6 +1,8 @@
 #include "run_support.hpp"
 
+#include <algorithm>
 #include <memory>
+#include <thread>
 #include <stdexcept>
 #include <system_error>
 
@@ -46,6 +48,23 @@ int exit_code_of(RunStatus s) {
     case RunStatus::Interrupted: return interrupted_exit_code();
   }
   return exit_numerical;
+}
+
+int run_workers(int requested, std::size_t work_items, const std::function<void()>& worker) {
+  const auto hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int wanted = std::max(1, std::min({requested, hardware, static_cast<int>(std::min<std::size_t>(work_items, 1u << 20))}));
+  std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(wanted));
+  for (int j = 0; j < wanted; ++j) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;  // the system will not start more: the ones running share the work
+    }
+  }
+  if (threads.empty()) worker();
+  for (auto& t : threads) t.join();
+  return std::max<int>(1, static_cast<int>(threads.size()));
 }
 
 }  // namespace vbi::cli

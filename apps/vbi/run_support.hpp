@@ -33,4 +33,10 @@ void make_dir(const std::filesystem::path& dir);
 
 [[nodiscard]] int exit_code_of(RunStatus status);
 
+/// Runs `worker` on up to `requested` threads: no more than there are work items or hardware
+/// threads (a CPU-bound run gains nothing beyond them), and as many as the system lets the
+/// process start (a failed std::thread start ends the count; with none started the worker runs
+/// on the calling thread). Joins them all; returns how many ran.
+int run_workers(int requested, std::size_t work_items, const std::function<void()>& worker);
+
 }  // namespace vbi::cli

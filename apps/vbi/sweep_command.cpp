@@ -188,7 +188,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   }
   try {
     if (!sw.resume) {
-      fs::remove_all(runs_dir);
+      remove_sweep_records(dir);  // only the records vbi wrote
       fs::remove(dir / kSweepPlanFile);
       fs::remove(dir / "sweep.csv");
       fs::remove(dir / "stats.csv");
@@ -303,11 +303,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       }
     }
   };
-  std::vector<std::thread> threads;
-  const int jobs = std::max(1, std::min<int>(sw.jobs, static_cast<int>(std::max<std::size_t>(mine.size(), 1))));
-  threads.reserve(static_cast<std::size_t>(jobs));
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
+  (void)run_workers(sw.jobs, mine.size(), worker);
   if (progress) fmt::print(stderr, "\n");
 
   int failures = 0;

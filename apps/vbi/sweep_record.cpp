@@ -1,5 +1,6 @@
 #include "sweep_record.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <string_view>
@@ -32,6 +33,25 @@ std::string record_checksum(std::string_view text) {
 
 std::filesystem::path sweep_record_path(const std::filesystem::path& sweep_dir, std::size_t index) {
   return sweep_dir / "runs" / fmt::format("{:06d}.run", index);
+}
+
+void remove_sweep_records(const std::filesystem::path& sweep_dir) {
+  const std::filesystem::path runs = sweep_dir / "runs";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(runs, ec)) return;
+  std::vector<std::filesystem::path> ours;
+  for (const auto& e : std::filesystem::directory_iterator(runs)) {
+    // NNNNNN.run as sweep_record_path names them, or .NNNNNN.run.XXXXXX, a temporary of one
+    // that write_file_atomically left behind when the writer was killed.
+    const std::string name = e.path().filename().string();
+    const bool temporary = !name.empty() && name.front() == '.';
+    const std::string n = temporary ? name.substr(1) : name;
+    const bool digits = n.size() >= 10 && std::all_of(n.begin(), n.begin() + 6, [](char c) { return c >= '0' && c <= '9'; });
+    const bool ours_named = digits && n.compare(6, 4, ".run") == 0 && (temporary ? n.size() > 11 && n[10] == '.' : n.size() == 10);
+    if (ours_named && e.is_regular_file()) ours.push_back(e.path());
+  }
+  for (const auto& f : ours) std::filesystem::remove(f);
+  if (std::filesystem::is_empty(runs, ec)) std::filesystem::remove(runs, ec);
 }
 
 void write_sweep_record(const std::filesystem::path& file, const SweepRecord& r) {

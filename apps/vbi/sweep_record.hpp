@@ -28,6 +28,9 @@ struct SweepRecord {
 };
 
 [[nodiscard]] std::filesystem::path sweep_record_path(const std::filesystem::path& sweep_dir, std::size_t index);
+/// Removes the run records vbi wrote in DIR/runs/ (NNNNNN.run and their temporaries) and the
+/// folder if nothing else is left in it: a user's own file there survives --force.
+void remove_sweep_records(const std::filesystem::path& sweep_dir);
 /// Written atomically (renamed into place, not flushed: see Durability::Renamed); values at
 /// 17 significant digits (they read back bit for bit).
 void write_sweep_record(const std::filesystem::path& file, const SweepRecord& record);

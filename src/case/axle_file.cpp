@@ -56,6 +56,8 @@ Train read_axle_file(const std::string& path, const std::string& case_file) {
   bool header = false;
   while (std::getline(in, line)) {
     ++number;
+    // A spreadsheet's UTF-8 byte-order mark before the header is not part of it.
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     const std::string t = trimmed(line);
     if (t.empty() || t.front() == '#') continue;
     const auto comma = t.find(',');

@@ -543,6 +543,19 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
     if (r.has("hslm_b")) rail.trains.push_back(read_hslm_b(r));
   }
   rail.max_line_speed_m_per_s = r.quantity("max_line_speed", dim::speed, Range::positive());
+  if (!r.has("speeds")) {
+    // The default grid's size follows from max_line_speed (40 m/s to 1.2 × it, steps of at most
+    // 2.5 km/h): estimated in floating point (1e300 m/s must not wrap an integer) and held to
+    // what `speeds` accepts, before anything is built.
+    const double to = std::max(40.0, 1.2 * rail.max_line_speed_m_per_s);
+    const double estimate = std::ceil((to - 40.0) / (2.5 / 3.6) - 1e-9) + 1;
+    if (!(estimate <= rail_max_speeds)) {
+      r.fail("max_line_speed", fmt::format("{:.6g} m/s makes a default grid of {:.3g} speeds (40 m/s to 1.2 x it in steps "
+                                           "of 2.5 km/h), more than {}: check the unit, or give speeds = "
+                                           "\"FROM:TO:COUNT\"",
+                                           rail.max_line_speed_m_per_s, estimate, rail_max_speeds));
+    }
+  }
   if (r.has("speeds")) {
     const std::string text = r.string_or("speeds", "");
     const auto a = text.find(':');
@@ -559,8 +572,8 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
     int count = 0;
     const std::string c = text.substr(b + 1);
     const auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), count);
-    if (ec != std::errc() || ptr != c.data() + c.size() || count < 1 || count > 100000) {
-      r.fail("speeds", fmt::format("\"{}\": COUNT must be a whole number from 1 to 100000", text));
+    if (ec != std::errc() || ptr != c.data() + c.size() || count < 1 || count > rail_max_speeds) {
+      r.fail("speeds", fmt::format("\"{}\": COUNT must be a whole number from 1 to {}", text, rail_max_speeds));
     }
     if (!(*rail.speed_from_m_per_s > 0.0) || *rail.speed_to_m_per_s < *rail.speed_from_m_per_s ||
         (count == 1 && *rail.speed_to_m_per_s != *rail.speed_from_m_per_s)) {
@@ -811,6 +824,7 @@ SimulationSpec make_simulation(const CaseSpec& spec, const BeamModel& beam) {
   }
   sim.output_interval_s = spec.output.interval_s.value_or(sim.t_end_s / spec.output.samples);
   check_run_plan(spec, sim.t_end_s, sim.output_interval_s, sim.probes.size(), 1 + 2 * sim.probes.size());
+  check_modal_plan(spec, beam);
   if (spec.profile) {
     if (sim.load.kind == MovingSystemKind::Forces) {
       throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, "profile",

@@ -56,4 +56,18 @@ void check_beam_is_held(const CaseSpec& spec, const BeamModel& beam, bool vehicl
                               what, vehicles ? "a vehicle's static start" : "the static reference of the impact factor"));
 }
 
+void check_modal_plan(const CaseSpec& spec, const BeamModel& beam) {
+  if (spec.integrator.method != IntegrationMethod::Exact || spec.reduction.enabled) return;
+  const double n = 2.0 * beam.active_dof_count() / 3.0;  // the w and θ DOFs
+  const double bytes = 32.0 * n * n;
+  constexpr double most_bytes = 4e9;
+  if (bytes > most_bytes) {
+    throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, "beam.elements_per_span",
+                    fmt::format(": integrator.method = \"exact\" keeps every vertical mode of the FE beam, a dense "
+                                "eigenproblem of {:.0f} DOFs (~{:.3g} GB, more than {:g}); give [beam.reduction] (modes or "
+                                "cutoff: the static correction keeps the deflection exact) or fewer elements",
+                                n, bytes / 1e9, most_bytes / 1e9));
+  }
+}
+
 }  // namespace vbi

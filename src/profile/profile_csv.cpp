@@ -2,7 +2,9 @@
 #include <charconv>
 #include "profile_format.hpp"
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -37,11 +39,24 @@ double parse_number(std::string_view field, const char* column, const std::strin
 }  // namespace
 
 ProfilePoints read_profile_csv(const std::string& path) {
+  // The case file's rules: a regular file (a FIFO would block, /dev/zero read forever) of at
+  // most 64 MiB (a measured track at 1 cm over 100 km is ~40 MB).
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::runtime_error(path + ": " + (std::filesystem::exists(path, ec) ? "is not a regular file (a profile is a CSV text file)"
+                                                                                : "cannot open the profile file"));
+  }
+  constexpr std::uintmax_t max_bytes = 64u << 20;
+  if (std::filesystem::file_size(path, ec) > max_bytes) {
+    throw std::runtime_error(path + ": is larger than 64 MiB; a profile CSV is at most that (resample it)");
+  }
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the profile file");
   std::string text;
   std::size_t line = 0;
   if (!std::getline(in, text)) fail(path, 1, "empty file: expected the header x_m,z_m");
+  // A spreadsheet's UTF-8 byte-order mark before the header is not part of it.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   ++line;
   if (trim(text) != "x_m,z_m") fail(path, line, "header \"" + std::string(trim(text)) + "\": expected x_m,z_m");
   ProfilePoints out;

@@ -122,6 +122,44 @@ def test_dask_failed_point_keeps_its_row_with_the_reason(client, tmp_path):
                                        "--vary", "integrator.max_steps=1000,1000000")
 
 
+@pytest.fixture
+def threaded_client():
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (apt-get install python3-distributed): Dask tests skipped")
+    # Workers in this process: a patched vbi._run_point_batch is what their tasks call.
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as c:
+        yield c
+
+
+def test_dask_batches_lost_by_the_cluster_run_again_to_the_same_table(threaded_client, tmp_path, monkeypatch):
+    # Each batch's first task fails as a lost worker's would (the exception comes from the task,
+    # not from a point): vbi.sweep submits it again and the table is the CLI's, no error rows.
+    real = vbi._run_point_batch
+    failed_once = set()
+
+    def flaky(source, text, overrides, points):
+        key = repr(points)
+        if key not in failed_once:
+            failed_once.add(key)
+            raise RuntimeError("simulated: the worker holding this task died")
+        return real(source, text, overrides, points)
+
+    monkeypatch.setattr(vbi, "_run_point_batch", flaky)
+    table = vbi.sweep(TABLE1, vary=VARY, client=threaded_client)
+    assert failed_once, "no task failed: the test did not test the retry"
+    assert table["status"] == ["ok"] * 6
+    assert table.to_csv() == cli_sweep(tmp_path, *VARY_CLI)
+
+
+def test_dask_points_lost_every_time_raise_one_error_naming_them(threaded_client, monkeypatch):
+    def always(source, text, overrides, points):
+        raise RuntimeError("simulated: the cluster keeps losing this task")
+
+    monkeypatch.setattr(vbi, "_run_point_batch", always)
+    with pytest.raises(RuntimeError, match=r"lost grid points \[0, 1, 2, 3, 4, 5\] 3 times"):
+        vbi.sweep(TABLE1, vary=VARY, client=threaded_client)
+
+
 def test_stats_are_the_cli_stats_csv_to_twelve_digits(tmp_path):
     # The same grid through vbi sweep --stats --stats-over load.speed: the statistics over the
     # speeds, one group per force. The CLI works from full doubles, the table from sweep.csv's

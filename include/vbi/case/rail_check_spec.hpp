@@ -10,12 +10,16 @@
 
 namespace vbi {
 
+/// The most speeds a check's grid may hold (`speeds`' COUNT, and the default grid that
+/// max_line_speed makes): 100,000 speeds × 10 trains is hours of runs.
+inline constexpr int rail_max_speeds = 100000;
+
 struct RailCheckSpec {
   /// default: HSLM-A1 … A10 (and HSLM-B when hslm_b is given); HSLM-B alone for a single
   /// span under 7 m (EN 1991-2 Table 6.4)
   std::vector<Train> trains;
   /// speeds = "FROM:TO:COUNT" (m/s); default 40 m/s to 1.2 × max_line_speed, steps of
-  /// at most 2.5 km/h, with the resonance speeds f₁ D / i added.
+  /// at most 2.5 km/h, with the resonance speeds f_k D / i of the counted modes added.
   std::optional<double> speed_from_m_per_s, speed_to_m_per_s;
   int speed_count = 0;                  ///< 0: the default grid
   double max_line_speed_m_per_s = 0.0;

@@ -18,4 +18,9 @@ void check_run_plan(const CaseSpec& spec, double t_end_s, double interval_s, std
 /// by rotation for any run, along x too when vehicles (friction, the static start) load it so.
 void check_beam_is_held(const CaseSpec& spec, const BeamModel& beam, bool vehicles);
 
+/// Throws CaseError (key beam.elements_per_span) when integrator.method = "exact" without a
+/// [beam.reduction] would solve a dense eigenproblem beyond 4 GB: it keeps every vertical mode
+/// of the FE beam, ~32 n² bytes for n vertical DOFs (matrices, eigenvectors).
+void check_modal_plan(const CaseSpec& spec, const BeamModel& beam);
+
 }  // namespace vbi
