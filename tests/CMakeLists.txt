@@ -18,6 +18,9 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
   add_executable(vbi_${room}_tests ${room_sources})
   target_link_libraries(vbi_${room}_tests PRIVATE vbi::vbi vbi_warnings GTest::gtest_main fmt::fmt
     nlohmann_json::nlohmann_json)
+  if(VBI_TESTS_UNOPTIMISED)
+    target_compile_options(vbi_${room}_tests PRIVATE -O0)
+  endif()
   target_compile_definitions(vbi_${room}_tests PRIVATE
     VBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VBI_CLI="$<TARGET_FILE:vbi_cli>")
   if(TARGET vbi_cli)
