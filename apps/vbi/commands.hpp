@@ -65,6 +65,7 @@ struct PlotOptions {
   std::string result_dir;
   std::string output_dir;  ///< empty: the result directory
   bool quiet = false;
+  bool force = false;  ///< replace figures vbi did not write (.vbi-written, written_files.hpp)
 };
 int plot(const PlotOptions& options);
 /// vbi init: write a commented starting case (cases/templates/*.toml, embedded).

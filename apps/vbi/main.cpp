@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   plot->add_option("-o,--output", plot_options.output_dir, "Where to write the figures (default: the result directory)");
   plot->add_flag("-q,--quiet", plot_options.quiet, "Print nothing but errors");
+  plot->add_flag("--force", plot_options.force, "Replace figures that vbi did not write, or that were changed since");
   plot->footer("Example: vbi plot results/moving_load_ss -o results/moving_load_ss/figures");
 
   try {
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
   auto then_plot = [&](int code) {
     if (code != 0 || !plot_after) return code;
     std::fflush(stdout);  // the command's lines before the plot script's (a pipe buffers them)
-    return vbi::cli::plot({vbi::cli::default_output_dir(options), "", options.quiet});
+    return vbi::cli::plot({vbi::cli::default_output_dir(options), "", options.quiet, options.force});
   };
   if (run->parsed()) return guarded("run", subject, [&] { return then_plot(vbi::cli::run(options)); });
   if (profile->parsed()) return guarded("profile", subject, [&] { return then_plot(vbi::cli::profile(options)); });

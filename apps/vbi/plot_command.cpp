@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 extern char** environ;
 
@@ -65,6 +67,7 @@ int plot(const PlotOptions& o) {
   std::vector<std::string> args{python, script->string(), o.result_dir};
   if (!o.output_dir.empty()) args.insert(args.end(), {"-o", o.output_dir});
   if (o.quiet) args.emplace_back("-q");
+  if (o.force) args.emplace_back("--force");
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
@@ -75,13 +78,26 @@ int plot(const PlotOptions& o) {
     fmt::print(stderr, "error: vbi plot: cannot run {}: {}\n", python, std::strerror(spawned));
     return exit_bad_input;
   }
+  // A first SIGINT or SIGTERM raises the stop flag (PollingScope) instead of ending vbi: the
+  // child is then told the same, waited for, and vbi ends with 128 + the signal. Without this
+  // vbi ended at once and its child went on writing figures.
+  const PollingScope polling;
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
+  bool told = false;
+  for (;;) {
+    const pid_t got = ::waitpid(pid, &status, WNOHANG);
+    if (got == pid) break;
+    if (got < 0 && errno != EINTR) {
       fmt::print(stderr, "error: vbi plot: waiting for {}: {}\n", python, std::strerror(errno));
       return exit_bad_input;
     }
+    if (stop_requested() && !told) {
+      ::kill(pid, interrupted_exit_code() - 128);
+      told = true;
+    }
+    ::usleep(20000);
   }
+  if (told) return interrupted_exit_code();
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   fmt::print(stderr, "error: vbi plot: {} ended by signal {}\n", python, WTERMSIG(status));
   return 128 + WTERMSIG(status);

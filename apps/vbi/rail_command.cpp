@@ -23,6 +23,7 @@
 #include "result_lock.hpp"
 #include "run_support.hpp"
 #include "sweep_record.hpp"
+#include "written_files.hpp"
 #include "vbi/beam/moment_influence_line.hpp"
 #include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
@@ -623,6 +624,8 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   const auto lock = claim_result_dir(dir, {}, o.force, refused);
   if (!lock) return refused;
   const fs::path runs_dir = dir / "runs";
+  // --resume replaces the report of the check it finishes, never a user's file of that name.
+  if (resume && refuse_foreign(dir, {"envelope.csv", "summary.json", "report.md"}, o.force)) return exit_bad_input;
   if (!resume) {
     // No summary.json (written last) but run records: a check that stopped part-way.
     if (!o.force && !fs::exists(dir / "summary.json") && fs::exists(runs_dir) && !fs::is_empty(runs_dir)) {
@@ -654,6 +657,8 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   std::mutex print_mutex;
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) != 0;
   std::atomic<std::size_t> reused{0}, unsaved{0};
+  std::mutex written_mutex;
+  std::vector<fs::path> written_records;  // flushed together at the end
   // A record holds the acceleration, the deflection, each deck probe's deflection and static
   // deflection, and the moment at each moment probe.
   const std::size_t deck = s.spec.rail->deck_x_m.size();
@@ -691,10 +696,14 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
             }
             for (std::size_t i = 0; i < p.moment.size(); ++i) values.push_back({fmt::format("moment_{}_Nm", i), p.moment[i]});
             write_sweep_record(record_file, {hash, version(), p.status, p.message, values, s.spec.info.inputs});
+            const std::lock_guard guard(written_mutex);
+            written_records.push_back(record_file);
           } catch (const std::exception& e) {
-            ++unsaved;
-            const std::lock_guard guard(print_mutex);
-            fmt::print(stderr, "error: the record of run {} was not saved ({}); --resume would redo it\n", k, e.what());
+            // The first said; the rest (a full disk fails them all alike) counted and said once at the end.
+            if (++unsaved == 1) {
+              const std::lock_guard guard(print_mutex);
+              fmt::print(stderr, "error: the record of run {} was not saved ({}); --resume would redo it\n", k, e.what());
+            }
           }
         }
       }
@@ -718,12 +727,13 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
   for (std::size_t t = 0; t < trains.size(); ++t) results.push_back(train_result(s, trains[t], points[t]));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   try {
-    sync_file_system(runs_dir);
+    flush_files(written_records);
     write_file_atomically(dir / "envelope.csv", envelope_csv(s, points));
     write_file_atomically(dir / "report.md", rail_report_md(s, results));
     // summary.json last: its presence says the check finished writing.
     write_file_atomically(dir / "summary.json", rail_summary_json(s, results, wall, interrupted));
-    sync_file_system(dir);
+    record_written(dir, {"envelope.csv", "report.md", "summary.json"});  // what --resume may replace
+    flush_files({dir / kWrittenFilesName});
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_output;
@@ -752,6 +762,7 @@ int rail(const CommonOptions& o, int jobs, bool resume) {
     }
   }
   if (interrupted) return interrupted_exit_code();
+  if (unsaved.load() > 1) fmt::print(stderr, "error: {} run records in all were not saved; --resume would redo them\n", unsaved.load());
   if (unsaved.load() > 0) return exit_output;
   return not_ok == 0 ? exit_ok : exit_numerical;
 }

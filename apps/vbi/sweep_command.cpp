@@ -22,6 +22,7 @@
 #include "run_support.hpp"
 #include "sweep_plan.hpp"
 #include "sweep_record.hpp"
+#include "written_files.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/sweep_grid.hpp"
 #include "vbi/output/atomic_file.hpp"
@@ -87,6 +88,7 @@ void write_tables(const fs::path& dir, const SweepOptions& sw, const SweepGrid& 
                   const std::vector<SweepOutcome>& outcomes, std::size_t stats_over) {
   write_file_atomically(dir / "sweep.csv", table_of(grid, outcomes));
   if (sw.stats) write_file_atomically(dir / "stats.csv", sweep_stats_csv(keys_of(grid), labels_of(grid), outcomes, stats_over));
+  record_written(dir, {"sweep.csv", "stats.csv"});  // what --resume may replace
 }
 
 // The first grid point, loaded and built: a bad key fails before any work. True when it passed.
@@ -178,6 +180,8 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       return exit_bad_input;
     }
   }
+  // --resume replaces the tables of the sweep it finishes, never a user's file of that name.
+  if (sw.resume && refuse_foreign(dir, {"sweep.csv", "stats.csv"}, o.force)) return exit_bad_input;
   if (!sw.resume) {
     if (refuse_existing(dir, {"sweep.csv", "stats.csv", kSweepPlanFile}, o.force)) return exit_bad_input;
     if (!o.force && fs::exists(runs_dir) && !fs::is_empty(runs_dir)) {
@@ -212,6 +216,8 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   std::atomic<std::size_t> reused{0};
   std::atomic<std::size_t> unsaved_records{0};
   std::mutex print_mutex;
+  std::mutex written_mutex;
+  std::vector<fs::path> written_records;  // flushed together at the end
   const bool progress = !o.quiet && ::isatty(STDERR_FILENO) != 0;
   const auto sweep_start = std::chrono::steady_clock::now();
   // The exact method's modal basis depends on the beam and probes only: a sweep over speeds or
@@ -284,11 +290,15 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
           try {
             write_sweep_record(record_file, {hash, version(), out.status, out.message, out.scalars,
                                              spec ? spec->info.inputs : std::vector<CaseInput>{}});
+            const std::lock_guard lock(written_mutex);
+            written_records.push_back(record_file);
           } catch (const std::exception& e) {
             // The run's result stands; only --resume and a merge lose it. Said now, and in the exit code.
-            ++unsaved_records;
-            const std::lock_guard lock(print_mutex);
-            fmt::print(stderr, "error: the record of run {} was not saved ({}); --resume would redo it\n", i, e.what());
+            // The first said; the rest (a full disk fails them all alike) counted and said once at the end.
+            if (++unsaved_records == 1) {
+              const std::lock_guard lock(print_mutex);
+              fmt::print(stderr, "error: the record of run {} was not saved ({}); --resume would redo it\n", i, e.what());
+            }
           }
         }
       }
@@ -309,7 +319,7 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   int failures = 0;
   for (const std::size_t i : mine) failures += outcomes[i].status == "ok" ? 0 : 1;
   try {
-    sync_file_system(runs_dir);  // the run records, written without a flush each
+    flush_files(written_records);  // the run records, written without a flush each
     // A shard writes no sweep.csv: its rows are a part, and the merge writes the whole.
     if (!shard) write_tables(dir, sw, *grid, outcomes, stats_over);
   } catch (const std::exception& e) {
@@ -328,6 +338,8 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     }
   }
   if (stop_requested()) return interrupted_exit_code();
+  if (unsaved_records.load() > 1)
+    fmt::print(stderr, "error: {} run records in all were not saved; --resume would redo them\n", unsaved_records.load());
   if (unsaved_records.load() > 0) return exit_output;
   return failures == 0 ? exit_ok : exit_numerical;
 }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "vbi/case/case_error.hpp"
+#include "vbi/echo.hpp"
 
 namespace vbi::detail {
 
@@ -27,7 +28,7 @@ double number_at(const std::string& text, const std::string& file, int line, int
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
     throw CaseError(SourceLocation{file, line, column}, "",
-                    fmt::format("{} = \"{}\": expected a finite number", column_name, text));
+                    fmt::format("{} = \"{}\": expected a finite number", column_name, echo(text)));
   }
   return v;
 }
@@ -67,17 +68,17 @@ Train read_axle_file(const std::string& path, const std::string& case_file) {
       if (a != "x_m" || b != "force_N") {
         throw CaseError(SourceLocation{file, number, 1}, "",
                         fmt::format("header \"{}\": expected \"x_m,force_N\" (distance behind the first axle in m, "
-                                    "axle force in N)", t));
+                                    "axle force in N)", echo(t)));
       }
       header = true;
       continue;
     }
     if (comma == std::string::npos || b.find(',') != std::string::npos) {
-      throw CaseError(SourceLocation{file, number, 1}, "", fmt::format("\"{}\": expected two columns, x_m,force_N", t));
+      throw CaseError(SourceLocation{file, number, 1}, "", fmt::format("\"{}\": expected two columns, x_m,force_N", echo(t)));
     }
     const double x = number_at(a, file, number, 1, "x_m");
     const double f = number_at(b, file, number, static_cast<int>(comma) + 2, "force_N");
-    if (x < 0.0) throw CaseError(SourceLocation{file, number, 1}, "", fmt::format("x_m = {}: must be >= 0", a));
+    if (x < 0.0) throw CaseError(SourceLocation{file, number, 1}, "", fmt::format("x_m = {}: must be >= 0", echo(a)));
     if (!train.axles.empty() && x < train.axles.back().behind_first_m) {
       throw CaseError(SourceLocation{file, number, 1}, "",
                       fmt::format("x_m = {}: the axles must be in order, each at least as far behind as the one "

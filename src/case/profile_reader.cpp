@@ -1,5 +1,7 @@
 #include "profile_reader.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -7,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "vbi/case/case_error.hpp"
+#include "vbi/profile/random_profile.hpp"
 #include "vbi/units/quantity.hpp"
 
 namespace vbi::detail {
@@ -70,6 +73,17 @@ profile::ProfileSpec read_profile(TableReader& t, const SourceLocation& file) {
     } catch (const std::exception& e) {
       t.fail("file", e.what());
     }
+    // The run resamples the points onto a uniform grid at their smallest spacing.
+    const auto& x = spec.points.x_m;
+    double smallest_m = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < x.size(); ++i) smallest_m = std::min(smallest_m, x[i] - x[i - 1]);
+    const double intervals = (x.back() - x.front()) / smallest_m;
+    if (intervals > profile::SampledProfile::max_intervals) {
+      t.fail("file", fmt::format("{}: {:.6g} m of points at their smallest spacing, {:.3g} m, is {:.3g} samples (limit "
+                                 "{:.0e}): resample the file onto a coarser uniform grid",
+                                 spec.file, x.back() - x.front(), smallest_m, intervals,
+                                 profile::SampledProfile::max_intervals));
+    }
   } else if (t.has("file")) {
     t.fail("file", "only for kind = \"file\"");
   }
@@ -92,6 +106,24 @@ profile::ProfileSpec resolve_profile(const profile::ProfileSpec& spec, double fi
                       fmt::format(" = {} m: must lie beyond profile.from = {} m (the defaults are where the contact "
                                   "points start and end)",
                                   *s.to_m, *s.from_m));
+    }
+    // The grid's size follows from the extent and the shortest wave: refused in the case's
+    // terms before the library lays it out.
+    profile::RandomProfileOptions o;
+    o.from_m = *s.from_m;
+    o.to_m = *s.to_m;
+    o.min_wavelength_m = s.min_wavelength_m;
+    o.max_wavelength_m = s.max_wavelength_m;
+    try {
+      (void)profile::random_profile_grid(o);
+    } catch (const std::invalid_argument&) {
+      const double dx_m = o.min_wavelength_m / o.samples_per_min_wavelength;
+      throw CaseError(where, "profile",
+                      fmt::format(": a random profile from {:.6g} m to {:.6g} m (profile.from, profile.to) at a {}th of "
+                                  "profile.min_wavelength ({:.3g} m) would be {:.3g} samples (limit 2^27 = {:.3g}): "
+                                  "shorten the extent or raise min_wavelength",
+                                  o.from_m, o.to_m, o.samples_per_min_wavelength, dx_m,
+                                  std::max(o.to_m - o.from_m, o.max_wavelength_m) / dx_m, std::ldexp(1.0, 27)));
     }
   }
   return s;

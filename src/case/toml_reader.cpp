@@ -6,14 +6,17 @@
 
 #include <fmt/format.h>
 
+#include "vbi/echo.hpp"
+
 namespace vbi {
 
 CaseError::CaseError(SourceLocation where, std::string key_path, std::string message)
     : std::runtime_error([&] {
         std::string loc = where.file;
         if (where.line > 0) loc += fmt::format(":{}:{}", where.line, where.column);
-        return key_path.empty() ? fmt::format("{}: {}", loc, message)
-                                : fmt::format("{}: {}{}", loc, key_path, message);
+        // Bounded and escaped: the message may quote a line of binary junk or a megabyte.
+        return bounded_message(key_path.empty() ? fmt::format("{}: {}", loc, message)
+                                                : fmt::format("{}: {}{}", loc, key_path, message));
       }()),
       where_(std::move(where)),
       key_path_(std::move(key_path)),
@@ -81,7 +84,7 @@ SourceLocation location_of(const toml::node& node, const SourceLocation& fallbac
 std::string value_text(const toml::node& node) {
   std::string text;
   if (const auto* str = node.as_string()) {
-    text = fmt::format("\"{}\"", str->get());
+    text = fmt::format("\"{}\"", echo(str->get()));
   } else if (const auto* f = node.as_floating_point()) {
     text = fmt::format("{}", f->get());  // shortest form that reads back: -50.47, not -50.469999...
   } else if (const auto* array = node.as_array()) {

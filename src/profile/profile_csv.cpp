@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "vbi/echo.hpp"
 #include "vbi/profile/sampled_profile.hpp"
 
 namespace vbi::profile {
@@ -32,7 +33,7 @@ double parse_number(std::string_view field, const char* column, const std::strin
   double v = 0.0;
   const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
   if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(v))
-    fail(path, line, std::string(column) + " = \"" + std::string(field) + "\" is not a finite number");
+    fail(path, line, std::string(column) + " = \"" + echo(field) + "\" is not a finite number");
   return v;
 }
 
@@ -58,7 +59,7 @@ ProfilePoints read_profile_csv(const std::string& path) {
   // A spreadsheet's UTF-8 byte-order mark before the header is not part of it.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   ++line;
-  if (trim(text) != "x_m,z_m") fail(path, line, "header \"" + std::string(trim(text)) + "\": expected x_m,z_m");
+  if (trim(text) != "x_m,z_m") fail(path, line, "header \"" + echo(trim(text)) + "\": expected x_m,z_m");
   ProfilePoints out;
   while (std::getline(in, text)) {
     ++line;
@@ -66,11 +67,11 @@ ProfilePoints read_profile_csv(const std::string& path) {
     if (row.empty()) continue;
     const auto comma = row.find(',');
     if (comma == std::string_view::npos || row.find(',', comma + 1) != std::string_view::npos)
-      fail(path, line, "\"" + std::string(row) + "\": expected two fields x_m,z_m");
+      fail(path, line, "\"" + echo(row) + "\": expected two fields x_m,z_m");
     const double x = parse_number(row.substr(0, comma), "x_m", path, line);
     const double z = parse_number(row.substr(comma + 1), "z_m", path, line);
     if (!out.x_m.empty() && !(x > out.x_m.back()))
-      fail(path, line, "x_m = " + std::string(trim(row.substr(0, comma))) + " does not exceed the previous x_m (" +
+      fail(path, line, "x_m = " + echo(trim(row.substr(0, comma))) + " does not exceed the previous x_m (" +
                            number(out.x_m.back()) + "): x must increase strictly");
     out.x_m.push_back(x);
     out.z_m.push_back(z);

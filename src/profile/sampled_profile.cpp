@@ -115,7 +115,7 @@ SampledProfile SampledProfile::from_points(const std::vector<double>& x_m, const
   const double target_dx_m = dx_m > 0.0 ? dx_m : smallest_spacing_m;
   const double length_m = x_m.back() - x_m.front();
   const double intervals = std::ceil(length_m / target_dx_m * (1.0 - 1e-6));  // x printed to ~12 digits
-  if (intervals > 5e7)
+  if (intervals > max_intervals)
     throw std::invalid_argument("SampledProfile::from_points: " + number(length_m) + " m at dx = " +
                                 number(target_dx_m) + " m would need " + number(intervals) + " samples (limit 5e7)");
   const auto n = std::max<std::size_t>(3, static_cast<std::size_t>(intervals));  // ≥ 4 samples

@@ -16,6 +16,7 @@
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/moment_influence_line.hpp"
 #include "vbi/beam/spd_solver.hpp"
+#include "vbi/loads/force_window.hpp"
 #include "extreme_tracker.hpp"
 
 namespace vbi {
@@ -502,11 +503,14 @@ double static_extreme(const ExactModel& m, const Eigen::VectorXd& g, const std::
   auto offer = [&](double w) {
     if (std::abs(w) > std::abs(best)) best = w;
   };
+  const ForceWindow window(forces);
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
     const double a = points[i], b = points[i + 1], mid = 0.5 * (a + b);
     if (!(b > a)) continue;
     std::array<double, 4> w{};  // W(σ) = Σ w_m σ^m, σ = s − a
-    for (const MovingForce& f : forces) {
+    const auto [first, last] = window.between(-mid, length - mid);
+    for (std::size_t fi = first; fi < last; ++fi) {
+      const MovingForce& f = forces[fi];
       const double x_mid = mid + f.offset_m;
       if (x_mid < 0.0 || x_mid > length || f.downward_N == 0.0) continue;
       const BeamLocation loc = m.beam.locate(x_mid);
@@ -596,6 +600,7 @@ class ExactRun {
 
   const ExactModel& m_;
   const SimulationSpec& spec_;
+  ForceWindow force_window_{spec_.load.forces};  // the forces that can be on the beam
   HistorySink* history_;
   const std::atomic<bool>* stop_;
   RunProgress progress_;
@@ -684,7 +689,9 @@ void ExactRun::build_load(double t0, double h) {
   auto& contributions = contributions_;
   contributions.clear();
   for (auto& feed : moment_feed_) feed.fill(0.0);
-  for (const MovingForce& f : spec_.load.forces) {
+  const auto [first, last] = force_window_.between(-xm, length - xm);
+  for (std::size_t fi = first; fi < last; ++fi) {
+    const MovingForce& f = spec_.load.forces[fi];
     const double mid = xm + f.offset_m;
     if (mid < 0.0 || mid > length || f.downward_N == 0.0) continue;
     const BeamLocation loc = m_.beam.locate(mid);

@@ -7,6 +7,7 @@
 
 #include "vbi/beam/spd_solver.hpp"
 #include "vbi/simulate/run.hpp"
+#include "vbi/loads/force_window.hpp"
 
 namespace vbi {
 namespace {
@@ -56,9 +57,12 @@ double static_extreme_deflection(const BeamModel& beam, const std::vector<Moving
   beam.add_point_load(x_probe, 0.0, 1.0, 0.0, unit);
   const Eigen::VectorXd g = k.solve(unit);
   const double L = beam.length_m();
+  const ForceWindow window(forces);
   auto w_static = [&](double s) {
     double w = 0.0;
-    for (const auto& f : forces) {
+    const auto [first, last] = window.between(-s, L - s);
+    for (std::size_t fi = first; fi < last; ++fi) {
+      const MovingForce& f = forces[fi];
       const double x = s + f.offset_m;
       if (x >= 0.0 && x <= L) w -= f.downward_N * shape_w(beam, x, g);
     }

@@ -65,6 +65,59 @@ TEST(UsersFiles, ForceKeepsAUsersOwnFileInTheRunsFolder) {
   EXPECT_TRUE(fs::exists(dir / "runs" / "000001.run"));
 }
 
+// --resume finishes vbi's sweep and check and replaces their tables and report, which vbi
+// listed in DIR/.vbi-written when it wrote them. A user's own sweep.csv or report.md there (or
+// vbi's, edited since) is refused, kept byte for byte, and replaced only with --force.
+TEST(UsersFiles, ResumeReplacesOnlyTheTablesAndReportVbiWrote) {
+  const std::vector<std::pair<std::string, std::string>> commands{
+      {"sweep " + case_path("moving_load_ss.toml") + " --vary load.speed=10:20:2 -q", "sweep.csv"},
+      {"rail " + case_path("rail_ss_5m_hslm_b.toml") + " -q", "report.md"}};
+  for (const auto& [command, file] : commands) {
+    const fs::path dir = fresh("vbi_limits_", "resume_" + file);
+    const std::string args = command + " -o " + dir.string();
+    ASSERT_EQ(run_vbi(args).exit_code, 0) << args;
+    // The finished result resumed as vbi left it: nothing foreign, rc 0.
+    ASSERT_EQ(run_vbi(args + " --resume").exit_code, 0) << args;
+    std::ofstream(dir / file) << "my own " << file << "\n";
+    const Result refused = run_vbi(args + " --resume");
+    EXPECT_EQ(refused.exit_code, 1) << refused.output;
+    EXPECT_NE(refused.output.find(file + " was not written by vbi"), std::string::npos) << refused.output;
+    EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;
+    EXPECT_EQ(read(dir / file), "my own " + file + "\n");
+    const Result forced = run_vbi(args + " --resume --force");
+    EXPECT_EQ(forced.exit_code, 0) << forced.output;
+    EXPECT_NE(read(dir / file), "my own " + file + "\n");
+  }
+}
+
+// vbi plot replaces the figures it drew (listed in .vbi-written), not a user's PNG of the same
+// name: that is refused before any figure is written, and replaced with --force.
+TEST(UsersFiles, PlotKeepsAUsersFigureUnlessForced) {
+  const fs::path dir = fresh("vbi_limits_", "plot");
+  // A profile: one figure to draw (matplotlib takes seconds a figure set).
+  ASSERT_EQ(run_vbi("profile " + case_path("rail_dipped_joint.toml") + " -q -o " + dir.string()).exit_code, 0);
+  const Result first = run_vbi("plot " + dir.string() + " -q");
+  if (first.exit_code == 1 && first.output.find("matplotlib") != std::string::npos) GTEST_SKIP() << "no matplotlib";
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_EQ(run_vbi("plot " + dir.string() + " -q").exit_code, 0);  // its own figures: replaced
+  fs::path png, svg;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".png" && png.empty()) png = e.path();
+  }
+  ASSERT_FALSE(png.empty());
+  svg = fs::path(png).replace_extension(".svg");
+  const std::string svg_before = read(svg);
+  std::ofstream(png) << "my own figure\n";
+  const Result refused = run_vbi("plot " + dir.string() + " -q");
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_NE(refused.output.find("was not written by vbi"), std::string::npos) << refused.output;
+  EXPECT_EQ(read(png), "my own figure\n");
+  EXPECT_EQ(read(svg), svg_before);
+  const Result forced = run_vbi("plot " + dir.string() + " -q --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_NE(read(png), "my own figure\n");
+}
+
 // A CSV saved by a spreadsheet starts with a UTF-8 byte-order mark: the axle file's header is
 // still "x_m,force_N" (it was refused as `header "x_m,force_N": expected "x_m,force_N"`).
 TEST(CsvInputs, AxleFileWithAByteOrderMarkReadsAsWithout) {
@@ -102,6 +155,29 @@ TEST(OneContract, RailAndProfileRunTheSanityPassAndObeyStrict) {
     EXPECT_NE(strict.output.find("EI"), std::string::npos) << strict.output;
     EXPECT_FALSE(fs::exists(dir / "summary.json")) << command;
     EXPECT_FALSE(fs::exists(dir / "profile.csv")) << command;
+  }
+}
+
+// vbi profile samples defects at a 64th of the shortest one from the first to the last: two
+// defects 1e9 m apart were 6.4e10 samples, written without bound. Refused before any work with
+// the key and the estimate; 10 km apart (640,000 samples) is written.
+TEST(DerivedLimits, ProfileOfDefectsFarApartIsRefusedWithItsEstimate) {
+  for (const auto& [at, refused] : std::vector<std::pair<std::string, bool>>{{"1e9 m", true}, {"10 km", false}}) {
+    const fs::path dir = fresh("vbi_limits_", "defects");
+    fs::create_directories(dir);
+    std::ofstream(dir / "case.toml") << read(case_path("rail_dipped_joint.toml"))
+                                     << "\n[[profile.defects]]\nkind = \"bump\"\nat = \"" << at
+                                     << "\"\nlength = \"1 m\"\ndepth = \"1 mm\"\n";
+    const Result r = run_vbi("profile " + (dir / "case.toml").string() + " -q -o " + (dir / "out").string());
+    if (refused) {
+      EXPECT_EQ(r.exit_code, 1) << r.output;
+      EXPECT_NE(r.output.find("profile.defects"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("samples"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(dir / "out" / "profile.csv"));
+    } else {
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_TRUE(fs::exists(dir / "out" / "profile.csv"));
+    }
   }
 }
 

@@ -104,6 +104,95 @@ TEST(Signals, SigtermWhileBuildingAHugeModelEndsPromptlyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "frequencies.csv"));
 }
 
+// True while a process whose command line holds `needle` is alive (a zombie has none).
+bool process_with_argument(const std::string& needle) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string cmdline = read(e.path() / "cmdline");
+    if (cmdline.find(needle) != std::string::npos && cmdline.find("vbi-plot") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Long set-ups answer a signal within a bound: a train of 10^5 axles under the exact method
+// (its static extreme and every segment visited all 10^5 axles: 92 s before the first poll),
+// and an Adams run on 4000 elements. Each gets SIGTERM a second into its set-up.
+TEST(Signals, SigtermDuringALongSetUpEndsPromptly) {
+  const fs::path dir = fresh("vbi_hostile_", "long_setup");
+  fs::create_directories(dir);
+  {
+    std::ofstream axles(dir / "axles.csv");
+    axles << "x_m,force_N\n";
+    for (int i = 0; i < 100000; ++i) axles << 2 * i << ",100000\n";
+    std::string text = read(case_path("moving_load_ss.toml"));
+    const auto at = text.find("[load]");
+    text.replace(at, text.find("\n[", at + 1) - at, "[load]\nkind = \"train\"\naxles = \"axles.csv\"\nspeed = \"100 m/s\"\n");
+    std::ofstream(dir / "train.toml") << text;
+  }
+  const std::vector<std::vector<std::string>> runs{
+      {"run", (dir / "train.toml").string(), "-q", "-o", (dir / "train").string()},
+      {"run", case_path("moving_load_ss.toml"), "--set", "integrator.method=adams", "--set", "beam.elements_per_span=4000",
+       "-q", "-o", (dir / "adams").string()}};
+  for (const auto& args : runs) {
+    const pid_t pid = spawn_vbi(args, dir / "log.txt");
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const auto sent = Clock::now();
+    ::kill(pid, SIGTERM);
+    const int code = exit_status(pid);
+    // Where the set-up polls, the next poll; where it does not, at once. 10 s covers the
+    // sanitizer build (release: 0.02-0.3 s).
+    EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10)) << args[1];
+    if (code == 0) continue;  // finished before the signal
+    EXPECT_EQ(code, 143) << args[1] << "\n" << read(dir / "log.txt");
+  }
+}
+
+// vbi plot runs matplotlib in a Python child. SIGTERM to vbi ended vbi at once and left the
+// child writing figures 15 s later; the signal now reaches the child, vbi waits for it and
+// ends with 143, and no figure is written (they are committed together at the end).
+TEST(Signals, SigtermDuringPlotEndsItsPythonChildToo) {
+  const fs::path dir = fresh("vbi_hostile_", "plot_signal");
+  ASSERT_EQ(run_vbi("run " + case_path("moving_load_ss.toml") + " -q -o " + dir.string()).exit_code, 0);
+  const pid_t pid = spawn_vbi({"plot", dir.string(), "-q"}, dir.string() + ".log");
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the child is importing matplotlib
+  ::kill(pid, SIGTERM);
+  const int code = exit_status(pid);
+  if (code == 0) GTEST_SKIP() << "the plot finished before the signal arrived";
+  EXPECT_EQ(code, 143) << read(dir.string() + ".log");
+  EXPECT_FALSE(process_with_argument(dir.string()));
+  std::size_t figures = 0;
+  for (const auto& e : fs::directory_iterator(dir)) figures += e.path().extension() == ".png" ? 1 : 0;
+  EXPECT_EQ(figures, 0U);
+}
+
+// A case file of binary junk, a megabyte-long value and a profile CSV with one: the error is
+// one bounded line, escaped (no control byte reaches the terminal), naming where.
+TEST(Messages, BinaryJunkAndMegabyteLinesAreEchoedBoundedAndEscaped) {
+  const fs::path dir = fresh("vbi_hostile_", "echo");
+  fs::create_directories(dir);
+  std::string junk(4096, '\0');
+  for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<char>((i * 2654435761u) >> 11);
+  std::ofstream(dir / "junk.toml", std::ios::binary) << junk;
+  std::ofstream(dir / "long.toml") << "title = \"" << std::string(1 << 20, 'x') << "\"\n[beam]\nkind = \"" << std::string(1 << 20, 'k')
+                                   << "\"\n";
+  std::ofstream(dir / "long.csv") << "x_m,z_m\n0,0\n" << std::string(1 << 20, '7') << "e,0\n";
+  const std::vector<std::string> commands{
+      "check " + (dir / "junk.toml").string(), "check " + (dir / "long.toml").string(),
+      "check " + case_path("yang_yau_1997.toml") + " --set 'profile.kind=\"file\"' --set 'profile.file=\"" +
+          (dir / "long.csv").string() + "\"'"};
+  for (const auto& c : commands) {
+    const Result r = run_vbi(c);
+    EXPECT_EQ(r.exit_code, 1) << c;
+    EXPECT_LT(r.output.size(), 2000U) << c << "\n" << r.output.substr(0, 4000);
+    for (const char ch : r.output) {
+      const auto b = static_cast<unsigned char>(ch);
+      EXPECT_FALSE((b < 0x20 && ch != '\n' && ch != '\t') || b == 0x7F) << c << ": byte " << int(b);
+    }
+    EXPECT_NE(r.output.find("error: "), std::string::npos) << r.output;
+  }
+}
+
 TEST(CaseFiles, ADeviceIsRefusedNotRead) {
   const auto start = Clock::now();
   const Result r = run_vbi("check /dev/zero");

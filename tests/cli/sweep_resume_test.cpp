@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "cli_fixtures.hpp"
 
 extern char** environ;
@@ -140,6 +142,21 @@ TEST(SweepResume, ARecordThatCannotBeSavedIsReportedWithTheOutputExitCode) {
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_NE(r.output.find("error: the record of run 1 was not saved ("), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir / "sweep.csv"));  // the results themselves are kept
+}
+
+// A full disk fails every record alike: the first failure is said, the rest counted once at
+// the end (a sweep of 4,746 points printed 4,746 lines).
+TEST(SweepResume, RecordsThatCannotBeSavedAreReportedOnceAndCounted) {
+  const fs::path dir = fresh("vbi_resume_", "unsaved_many");
+  for (int i = 0; i < 12; ++i) fs::create_directories(dir / "runs" / fmt::format("{:06d}.run", i) / "x");
+  const Result r = run_vbi("sweep " + case_path("moving_load_ss.toml") + " --vary load.speed=200:400:12 --resume -q -o " +
+                           dir.string());
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  std::size_t lines = 0;
+  for (std::size_t at = r.output.find("was not saved"); at != std::string::npos; at = r.output.find("was not saved", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 1U) << r.output;
+  EXPECT_NE(r.output.find("12 run records in all were not saved"), std::string::npos) << r.output;
 }
 
 }  // namespace

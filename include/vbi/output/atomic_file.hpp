@@ -4,19 +4,23 @@
 
 #include <filesystem>
 #include <string_view>
+#include <vector>
 
 namespace vbi {
 
 /// How far a write is made durable before it returns. Flushed: fsync of the file, so it
 /// survives a power loss. Renamed: complete or absent after a crash of the process, but a
 /// power loss may leave it empty (for many small files that a reader checks and redoes, made
-/// durable together afterwards with sync_file_system).
+/// durable together afterwards with flush_files).
 enum class Durability { Flushed, Renamed };
 
 /// Throws std::runtime_error naming the path and the OS reason.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content,
                            Durability durability = Durability::Flushed);
-/// Flushes the file system holding `path` (syncfs): one call after many Renamed writes.
-void sync_file_system(const std::filesystem::path& path);
+/// Flushes `files` (fdatasync) and the directories they are in (fsync, for the renames): one
+/// call after many Renamed writes. Only these files: syncfs, used before, flushed every dirty
+/// page of the file system, other programs' included (0.3 s while another process wrote).
+/// Throws std::runtime_error naming the first file that could not be flushed.
+void flush_files(const std::vector<std::filesystem::path>& files);
 
 }  // namespace vbi

@@ -32,6 +32,8 @@ class SampledProfile final : public RoadProfile {
   /// x_m.front() to x_m.back(): the points' natural cubic spline evaluated at spacing ≤ dx_m
   /// (dx_m = 0: the smallest spacing between points). Shortest wavelength: twice the smallest
   /// spacing between points (the Nyquist wavelength where the data are densest).
+  /// The most grid intervals from_points lays out (a grid of 400 MB).
+  static constexpr double max_intervals = 5e7;
   [[nodiscard]] static SampledProfile from_points(const std::vector<double>& x_m, const std::vector<double>& z_m,
                                                   double dx_m = 0.0);
 
