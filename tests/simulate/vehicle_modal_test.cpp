@@ -18,7 +18,8 @@ namespace {
 // The Table 3 vehicle on the 3-span bridge (cases/bridge_3span_vehicle.toml) as shipped, full
 // FE, against the same case on the modes below its wheel-hop frequency (the Hertz wheels on
 // 350 kg axles: 154 and 166 Hz) with the static correction. The bound on the impact
-// factors is 1 %; measured 0.2 % (12 modes). Below the rule the error grows: 9 modes (80 Hz)
+// factors is 1 %; measured 0.25 % (12 modes; the shipped case runs alpha, 0.21 % under BDF).
+// Below the rule the error grows: 9 modes (80 Hz)
 // leave 0.9 %, 8 modes 1 %.
 TEST(VehicleModalBeam, WheelHopCutoffKeepsTheThreeSpanImpactFactorsWithinOnePercentOfFullFe) {
   const std::string path = std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_vehicle.toml";
