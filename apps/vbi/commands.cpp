@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "vbi/beam/beam_model.hpp"
+#include "vbi/case/case_profile.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/static_response.hpp"
 #include "vbi/case/load_case.hpp"
@@ -70,6 +71,14 @@ int check(const CommonOptions& o) {
   const auto loaded = load(o);
   if (!loaded) return exit_bad_input;
   if (report_warnings(o, physics_warnings_before(loaded->spec, loaded->beam))) return exit_bad_input;
+  // The profile as the run builds it (its extent follows from the run's contact points): a
+  // size the library would refuse is refused here, not first by vbi run.
+  try {
+    (void)case_profile(loaded->spec, loaded->beam);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return exit_bad_input;
+  }
   const auto& b = loaded->beam;
   if (!o.quiet) {
     fmt::print("{}: ok — \"{}\"\n", o.case_path, loaded->spec.info.title);

@@ -119,8 +119,8 @@ profile::ProfileSpec resolve_profile(const profile::ProfileSpec& spec, double fi
     } catch (const std::invalid_argument&) {
       const double dx_m = o.min_wavelength_m / o.samples_per_min_wavelength;
       throw CaseError(where, "profile",
-                      fmt::format(": a random profile from {:.6g} m to {:.6g} m (profile.from, profile.to) at a {}th of "
-                                  "profile.min_wavelength ({:.3g} m) would be {:.3g} samples (limit 2^27 = {:.3g}): "
+                      fmt::format(": a random profile from {:.6g} m to {:.6g} m (profile.from, profile.to) sampled at "
+                                  "profile.min_wavelength / {} = {:.3g} m would be {:.3g} samples (limit 2^27 = {:.3g}): "
                                   "shorten the extent or raise min_wavelength",
                                   o.from_m, o.to_m, o.samples_per_min_wavelength, dx_m,
                                   std::max(o.to_m - o.from_m, o.max_wavelength_m) / dx_m, std::ldexp(1.0, 27)));

@@ -193,6 +193,45 @@ TEST(Messages, BinaryJunkAndMegabyteLinesAreEchoedBoundedAndEscaped) {
   }
 }
 
+// Sizes and shapes the library checks are refused in the case file's terms before the library
+// sees them: the internal names that reached users (RandomProfileOptions, SampledProfile::
+// from_points, welch_psd) do not, and each message names the key.
+TEST(Messages, ProfileLimitsSpeakTheCaseFilesTerms) {
+  const fs::path dir = fresh("vbi_hostile_", "profile_terms");
+  fs::create_directories(dir);
+  // 40 points 1e-6 m apart, then one 1e3 m on: 1e9 samples at the smallest spacing.
+  {
+    std::ofstream f(dir / "fine.csv");
+    f << "x_m,z_m\n";
+    for (int i = 0; i < 40; ++i) f << i * 1e-6 << ",0\n";
+    f << "1000,0\n";
+  }
+  std::ofstream(dir / "four.csv") << "x_m,z_m\n-10,0\n0,0.001\n10,0\n60,0\n";
+  const std::string yy = case_path("yang_yau_1997.toml");
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"check " + yy + " --set 'profile.kind=\"iso8608\"' --set 'profile.min_wavelength=\"1e-6 m\"'",
+       "profile.min_wavelength"},
+      {"check " + yy + " --set 'profile.kind=\"file\"' --set 'profile.file=\"" + (dir / "fine.csv").string() + "\"'",
+       "profile.file"}};
+  for (const auto& [command, key] : refused) {
+    const Result r = run_vbi(command);
+    EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("samples"), std::string::npos) << r.output;
+    for (const char* internal : {"RandomProfileOptions", "SampledProfile", "from_points", "_m ="})
+      EXPECT_EQ(r.output.find(internal), std::string::npos) << internal << " in: " << r.output;
+  }
+  // Four points are a profile but too few samples for a spectrum: profile.csv, and a word why
+  // there is no psd.csv (it was welch_psd's error).
+  const Result r = run_vbi("profile " + yy + " --set 'profile.kind=\"file\"' --set 'profile.file=\"" +
+                           (dir / "four.csv").string() + "\"' -o " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("welch"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("too few for a spectrum"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "profile.csv"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "psd.csv"));
+}
+
 TEST(CaseFiles, ADeviceIsRefusedNotRead) {
   const auto start = Clock::now();
   const Result r = run_vbi("check /dev/zero");
