@@ -662,6 +662,11 @@ void read_integrator(TableReader& t, CaseSpec& spec, bool vehicles) {
     t.fail("nonlinear", "BDF is for stiff problems and needs \"newton\"");
   }
   if (t.has("linear") && o.nonlinear != NonlinearSolverKind::Newton) t.fail("linear", "only used with nonlinear = \"newton\"");
+  spec.integrator_linear_given = t.has("linear");
+  // A mass in continuous contact is a rigid wheel: the structured solve does not model it.
+  if (implicit && !spec.integrator_linear_given && spec.load && spec.load->kind == MovingSystemKind::MassContinuous) {
+    o.linear = LinearSolverKind::DenseDifferenceQuotient;
+  }
   const IntegratorOptions defaults;
   o.rtol = t.quantity_or("rtol", dim::dimensionless, defaults.rtol, Range{0.0, 1.0, false, false});
   o.atol = t.quantity_or("atol", dim::dimensionless, defaults.atol, Range{0.0, 1.0, false, false});

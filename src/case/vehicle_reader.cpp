@@ -262,6 +262,10 @@ VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec, const BeamMo
       if (is_rigid(w.law) &&
           (sim.integrator.method == IntegrationMethod::Bdf || sim.integrator.method == IntegrationMethod::GeneralizedAlpha) &&
           sim.integrator.linear == LinearSolverKind::SystemProvided) {
+        if (!spec.integrator_linear_given) {  // the default then: the dense Jacobian models it
+          sim.integrator.linear = LinearSolverKind::DenseDifferenceQuotient;
+          continue;
+        }
         throw CaseError(where, "integrator.linear",
                         ": rigid wheel contact couples the wheel forces algebraically, which vbi's structured "
                         "Newton solve does not model: use integrator.linear = \"dense\" with BDF, or the Adams "

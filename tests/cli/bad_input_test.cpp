@@ -437,8 +437,9 @@ const std::vector<BadInput> bad_inputs = {
      "",
      {"run"},
      "error: CASE:29:11: vehicles[0].wheels[0].braking = \"locked\": rigid contact is for free-rolling wheels (braking and drive torques need \"hertz\" or \"linear\" contact)"},
+    // Asked for by name: without `linear`, BDF and alpha take "dense" on a rigid wheel.
     {"RigidWheelWithTheStructuredNewtonSolve",
-     {{kLoad, kRigidWheel}, {"method = \"adams\"", "method = \"bdf\""}},
+     {{kLoad, kRigidWheel}, {"method = \"adams\"", "method = \"bdf\"\nlinear = \"structured\""}},
      "",
      {"run"},
      "error: CASE: integrator.linear: rigid wheel contact couples the wheel forces algebraically, which vbi's structured Newton solve does not model: use integrator.linear = \"dense\" with BDF, or the Adams method"},

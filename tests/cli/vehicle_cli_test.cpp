@@ -202,4 +202,17 @@ TEST(VehicleBadInput, BrakingWithoutAnEndTimeAsksForOne) {
   EXPECT_NE(r.output.find("output.t_end"), std::string::npos) << r.output;
 }
 
+// A rigid wheel couples its force algebraically, which the structured Newton solve does not
+// model: BDF and alpha take the dense Jacobian when the case names no `linear` (they were
+// refused), and a case that asks for "structured" by name is still refused (bad_input_test).
+TEST(VehicleCli, ImplicitMethodsOnARigidWheelTakeTheDenseJacobianByDefault) {
+  for (const char* method : {"alpha", "bdf"}) {
+    const fs::path dir = fresh(std::string("rigid_") + method);
+    const Result r = run_vbi("run " + case_path("yang_yau_1997.toml") + " -q --set integrator.method=" + method +
+                             " --set integrator.rtol=1e-5 --set integrator.atol=1e-5 -o " + dir.string());
+    EXPECT_EQ(r.exit_code, 0) << method << "\n" << r.output;
+    EXPECT_EQ(read_json(dir / "summary.json").at("status"), "ok");
+  }
+}
+
 }  // namespace

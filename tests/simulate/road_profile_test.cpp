@@ -45,14 +45,16 @@ class SineFourthBump final : public RoadProfile {
 std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "/cases/" + name; }
 
 // The moving-mass case (cases/moving_mass_ss.toml) started 5 m before the beam with `overrides`,
-// run until 0.45 s (still on the approach) over `bump`.
+// run until 0.45 s (still on the approach) over `bump`, by Adams at rtol = atol = 1e-8 (the
+// bounds below are that integration's; the case itself ships the alpha method).
 struct BumpRun {
   SimulationSpec sim;
   RunSummary summary;
   testing::Collect history;
 };
 void run_mass_over(const std::shared_ptr<const RoadProfile>& bump, std::vector<std::string> overrides, BumpRun& out) {
-  overrides.insert(overrides.end(), {"load.start=\"-5 m\"", "output.t_end=\"0.45 s\""});
+  overrides.insert(overrides.end(), {"load.start=\"-5 m\"", "output.t_end=\"0.45 s\"", "integrator.method=\"adams\"",
+                                     "integrator.rtol=1e-8", "integrator.atol=1e-8"});
   const CaseSpec spec = load_case(case_path("moving_mass_ss.toml"), overrides);
   const BeamModel beam = BeamModel::build(spec.beam);
   out.sim = make_simulation(spec, beam);

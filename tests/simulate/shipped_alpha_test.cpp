@@ -64,5 +64,42 @@ TEST(ShippedAlpha, ThreeSpanBrakingStopsAtTheTimeOfTightBdf) {
   }
 }
 
+// cases/moving_mass_ss.toml (Hertz contact) and the same with continuous contact (a rigid
+// contact: the dense Jacobian, chosen because the case does not name `linear`), each against
+// BDF at 1e-8 on the same model (Adams at 1e-8 agrees with it to 1e-7). Measured: the impact
+// factor 7.9e-5 and 1.1e-4 relative, the contact force's extremes within 3.2e-5 and 1.6e-3 (the
+// contact force is an acceleration-level quantity). Bounds: 0.5 % on both.
+TEST(ShippedAlpha, MovingMassMatchesTightBdfWithHertzAndContinuousContact) {
+  for (const char* contact : {"hertz", "continuous"}) {
+    const std::vector<std::string> with{std::string("load.contact=\"") + contact + "\""};
+    std::vector<std::string> tight = tight_bdf;
+    tight.push_back(with.front());
+    const CaseSpec shipped_case = load_case(std::string(VBI_SOURCE_DIR) + "/cases/moving_mass_ss.toml", with);
+    EXPECT_EQ(shipped_case.integrator.method, IntegrationMethod::GeneralizedAlpha);
+    const BeamModel beam = BeamModel::build(shipped_case.beam);
+    const RunSummary shipped = run_simulation(make_simulation(shipped_case, beam), nullptr);
+    const CaseSpec ref_case = load_case(std::string(VBI_SOURCE_DIR) + "/cases/moving_mass_ss.toml", tight);
+    const RunSummary ref = run_simulation(make_simulation(ref_case, beam), nullptr);
+    ASSERT_EQ(shipped.status, RunStatus::Ok) << shipped.message;
+    ASSERT_EQ(ref.status, RunStatus::Ok) << ref.message;
+    for (std::size_t p = 0; p < ref.probes.size(); ++p) {
+      const auto& a = shipped.probes[p];
+      const auto& r = ref.probes[p];
+      if (r.impact_factor) {
+        std::printf("[ measured ] %s, %s: IF %.7f (BDF 1e-8: %.7f, %.1e); %ld steps against %ld\n", contact,
+                    r.probe.name.c_str(), a.impact_factor->value, r.impact_factor->value,
+                    a.impact_factor->value / r.impact_factor->value - 1.0, shipped.stats.steps, ref.stats.steps);
+        EXPECT_NEAR(a.impact_factor->value / r.impact_factor->value, 1.0, 5e-3) << contact;
+      }
+      if (r.probe.quantity == ProbeQuantity::ContactForce) {
+        std::printf("[ measured ] %s: contact force %.6g..%.6g N (BDF 1e-8: %.6g..%.6g N)\n", contact, a.min.value,
+                    a.max.value, r.min.value, r.max.value);
+        EXPECT_NEAR(a.max.value / r.max.value, 1.0, 5e-3) << contact;
+        EXPECT_NEAR(a.min.value / r.min.value, 1.0, 5e-3) << contact;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vbi

@@ -37,6 +37,10 @@ struct CaseSpec {
   ModeOptions modes;                           ///< [modes]
   std::optional<MovingLoadSpec> load;          ///< [load]: moving forces or a moving mass
   IntegratorOptions integrator;                ///< [integrator]
+  /// [integrator] linear was written. When it was not, an implicit method (BDF, alpha) on a rigid
+  /// wheel or a mass in continuous contact, which the structured Newton solve does not model,
+  /// takes "dense" instead of being refused.
+  bool integrator_linear_given = false;
   bool restart_at_nodes = true;
   BeamReduction reduction;                     ///< [beam.reduction]
   OutputSpec output;                           ///< [output]
