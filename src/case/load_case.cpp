@@ -830,6 +830,7 @@ SimulationSpec make_simulation(const CaseSpec& spec, const BeamModel& beam) {
   sim.output_interval_s = spec.output.interval_s.value_or(sim.t_end_s / spec.output.samples);
   check_run_plan(spec, sim.t_end_s, sim.output_interval_s, sim.probes.size(), 1 + 2 * sim.probes.size());
   check_modal_plan(spec, beam);
+  check_load_event_plan(spec, beam);
   if (spec.profile) {
     if (sim.load.kind == MovingSystemKind::Forces) {
       throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, "profile",

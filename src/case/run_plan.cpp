@@ -1,5 +1,6 @@
 #include "vbi/case/run_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -68,6 +69,20 @@ void check_modal_plan(const CaseSpec& spec, const BeamModel& beam) {
                                 "cutoff: the static correction keeps the deflection exact) or fewer elements",
                                 n, bytes / 1e9, most_bytes / 1e9));
   }
+}
+
+void check_load_event_plan(const CaseSpec& spec, const BeamModel& beam) {
+  if (!spec.load || spec.load->kind != MovingSystemKind::Forces) return;
+  const double events = static_cast<double>(spec.load->forces.size()) * static_cast<double>(beam.node_count());
+  constexpr double most_events = 5e7;
+  if (events <= most_events) return;
+  const bool from_file = std::any_of(spec.info.inputs.begin(), spec.info.inputs.end(),
+                                     [](const CaseInput& in) { return in.key == "load.axles"; });
+  throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, from_file ? "load.axles" : "load",
+                  fmt::format(": {} forces crossing {} nodes are {:.3g} load events (the exact method's segments; "
+                              "limit {:.0e}, ~{:.2g} GB of event times): a shorter train, or fewer elements "
+                              "(beam.elements_per_span)",
+                              spec.load->forces.size(), beam.node_count(), events, most_events, 8.0 * events / 1e9));
 }
 
 }  // namespace vbi

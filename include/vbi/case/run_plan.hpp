@@ -23,4 +23,9 @@ void check_beam_is_held(const CaseSpec& spec, const BeamModel& beam, bool vehicl
 /// of the FE beam, ~32 n² bytes for n vertical DOFs (matrices, eigenvectors).
 void check_modal_plan(const CaseSpec& spec, const BeamModel& beam);
 
+/// Throws CaseError (key load.axles, load.forces or beam.elements_per_span) when moving forces
+/// crossing the nodes make more than 5e7 load events (the exact method's segments, every
+/// method's event times: 0.4 GB): a train of 10^6 axles on 100 elements would be 10^8.
+void check_load_event_plan(const CaseSpec& spec, const BeamModel& beam);
+
 }  // namespace vbi
