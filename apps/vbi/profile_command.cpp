@@ -35,13 +35,14 @@ double sample_spacing_m(const CaseProfile& p) {
 // The sample count follows from the defects' positions, not from anything typed as a size:
 // two defects 1e9 m apart would be 1e11 samples. Refused before any work, with the estimate.
 void check_sample_count(const CaseProfile& p, const std::string& case_path) {
-  const double samples = std::ceil((p.to_m - p.from_m) / sample_spacing_m(p));
+  const double dx = sample_spacing_m(p);
+  const double samples = std::ceil((p.to_m - p.from_m) / dx);
   if (samples <= kMaxSamples) return;
   throw CaseError(SourceLocation{case_path, 0, 0}, p.base ? "profile" : "profile.defects",
                   fmt::format(": profile.csv from {:.6g} m to {:.6g} m at {:.3g} m a sample{} would be {:.3g} samples "
                               "(limit {:.0e}, what a kind = \"file\" profile reads back); move the defects closer "
                               "together, or onto the path the vehicles travel",
-                              p.from_m, p.to_m, sample_spacing_m(p),
+                              p.from_m, p.to_m, dx,
                               p.base ? "" : " (a 64th of the shortest defect)", samples, kMaxSamples));
 }
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "simulate_fixtures.hpp"
-#include "vbi/simulate/coupled_run.hpp"
+#include "energy_balance.hpp"
 #include "vehicle_fixtures.hpp"
 
 namespace vbi {
@@ -124,29 +124,11 @@ TEST(AlphaMethod, WithoutNumericalDampingTheUndampedCrossingKeepsItsEnergy) {
   car.start = -1.0;
   VehicleSimulationSpec spec = testing::vehicle_run(testing::three_span_bridge(), {car.vehicle()}, 0.9);
   spec.integrator = alpha(1e-6, 1.0);
-  VehicleBridgeSystem system(spec);
-  const RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
-  CoupledRun run(system, control);
-  auto power = [&](double t, const Vector& state) {
-    double p = 0.0;
-    for (const WheelContact& c : system.wheels(0, t, state)) {
-      if (c.on_beam) p += c.normal_N * c.vx * c.slope;
-    }
-    return p;
-  };
-  const double e0 = system.mechanical_energy(0.0, run.state());
-  double t_prev = 0.0, p_prev = power(0.0, run.state()), work = 0.0, worst = 0.0;
-  while (run.step()) {
-    const double t = run.time(), p = power(t, run.state());
-    work += 0.5 * (p + p_prev) * (t - t_prev);
-    worst = std::max(worst, std::abs(system.mechanical_energy(t, run.state()) - e0 - work));
-    t_prev = t;
-    p_prev = p;
-  }
-  const RunSummary s = run.finish();
-  ASSERT_EQ(s.status, RunStatus::Ok) << s.message;
+  const testing::EnergyBalance b = testing::energy_balance(spec);
+  ASSERT_EQ(b.status, RunStatus::Ok) << b.message;
+  const double worst = b.largest_error_J;
   const double scale = 11768.0 * 0.017;
-  std::printf("[ measured ] energy balance %.2e of W w_s in %ld steps\n", worst / scale, s.stats.steps);
+  std::printf("[ measured ] energy balance %.2e of W w_s in %ld steps\n", worst / scale, b.steps);
   EXPECT_LT(worst, 1e-4 * scale);
 }
 

@@ -15,51 +15,11 @@
 #include <numbers>
 
 #include "simulate_fixtures.hpp"
-#include "vbi/simulate/coupled_run.hpp"
+#include "energy_balance.hpp"
 #include "vehicle_fixtures.hpp"
 
 namespace vbi {
 namespace {
-
-struct Balance {
-  double largest_error_J = 0.0;
-  double largest_work_J = 0.0;
-  long steps = 0;
-};
-
-// Integrates the system step by step with the run loop (CoupledRun: its events, restarts and
-// re-partitions included) and tracks E(t) − E(0) − ∫ P dt by the trapezoid rule over the
-// integrator's own steps.
-Balance energy_balance(const VehicleSimulationSpec& spec) {
-  VehicleBridgeSystem system(spec);
-  const RunControl control{spec.t_end_s, spec.output_interval_s, spec.integrator, {}};
-  CoupledRun run(system, control);
-  auto power = [&](double t, const Vector& state) {
-    double p = 0.0;
-    for (const WheelContact& c : system.wheels(0, t, state)) {
-      if (c.on_beam) p += c.normal_N * c.vx * c.slope;
-    }
-    return p;
-  };
-  const Vector y0 = run.state();
-  const double e0 = system.mechanical_energy(0.0, y0);
-  double t_prev = 0.0, p_prev = power(0.0, y0), work = 0.0;
-  Balance b;
-  while (run.step()) {
-    const double t = run.time();
-    const Vector& state = run.state();
-    const double p = power(t, state);
-    work += 0.5 * (p + p_prev) * (t - t_prev);
-    b.largest_error_J = std::max(b.largest_error_J, std::abs(system.mechanical_energy(t, state) - e0 - work));
-    b.largest_work_J = std::max(b.largest_work_J, std::abs(work));
-    t_prev = t;
-    p_prev = p;
-  }
-  const RunSummary summary = run.finish();
-  EXPECT_EQ(summary.status, RunStatus::Ok) << summary.message;
-  b.steps = summary.stats.steps;
-  return b;
-}
 
 testing::HalfCar undamped_car() {
   testing::HalfCar car;
@@ -75,7 +35,8 @@ testing::HalfCar undamped_car() {
 TEST(VehicleEnergy, UndampedFrictionlessCrossingConservesEnergyUpToTheGuidanceWork) {
   VehicleSimulationSpec spec = testing::vehicle_run(testing::three_span_bridge(), {undamped_car().vehicle()}, 0.9);
   spec.integrator.rtol = spec.integrator.atol = 1e-9;
-  const Balance b = energy_balance(spec);
+  const testing::EnergyBalance b = testing::energy_balance(spec);
+  ASSERT_EQ(b.status, RunStatus::Ok) << b.message;
   const double scale = 11768.0 * 0.017;
   EXPECT_LT(b.largest_error_J, 1e-5 * scale);
   std::printf("[ measured ] energy balance on the bridge: largest |E - E0 - W_guidance| = %.3e J (%.2e of W w_s), "
@@ -94,7 +55,8 @@ TEST(VehicleEnergy, UndampedVehicleOnARigidBridgeKeepsItsEnergy) {
   // body 5 mm above its static position: the vehicle drops onto its wheels and bounces.
   spec.vehicles[0].static_start = false;
   spec.vehicles[0].initial.q[1] += 0.005;
-  const Balance b = energy_balance(spec);
+  const testing::EnergyBalance b = testing::energy_balance(spec);
+  ASSERT_EQ(b.status, RunStatus::Ok) << b.message;
   EXPECT_EQ(b.largest_work_J, 0.0);
   EXPECT_LT(b.largest_error_J, 1e-6 * 70.0);
   std::printf("[ measured ] energy on a rigid bridge: largest |E - E0| = %.3e J, %ld steps\n", b.largest_error_J, b.steps);
