@@ -575,6 +575,7 @@ struct RailResult {
   py::array_t<double> data;  ///< one row per speed
   py::dict summary;
   std::string envelope_csv, summary_json, report_md;
+  std::string interaction_csv;  ///< empty without interaction_trains
 };
 
 RailResult rail(const CaseArg& arg, const std::vector<std::string>& overrides, int jobs) {
@@ -605,8 +606,9 @@ RailResult rail(const CaseArg& arg, const std::vector<std::string>& overrides, i
   }
   const vbi::RailSetup& s = *setup;
   out.envelope_csv = vbi::rail_envelope_csv(s, runs.points);
-  out.summary_json = vbi::rail_summary_json(s, runs.trains, runs.wall_s, runs.interrupted);
-  out.report_md = vbi::rail_report_md(s, runs.trains, vbi::RailFigures::NoDirectory);
+  out.summary_json = vbi::rail_summary_json(s, runs.trains, runs.wall_s, runs.interrupted, runs.interaction);
+  out.report_md = vbi::rail_report_md(s, runs.trains, vbi::RailFigures::NoDirectory, runs.interaction);
+  if (!s.interaction.empty()) out.interaction_csv = vbi::rail_interaction_csv(s, runs.interaction_points);
   out.columns.emplace_back("speed_m_per_s");
   for (const auto& name : trains) {
     out.columns.push_back(name + "_acc_m_per_s2");
@@ -741,6 +743,8 @@ PYBIND11_MODULE(vbi, m) {
       .def_property_readonly("verdict", [](const RailResult& r) -> py::object { return r.summary["verdict"]; })
       .def("envelope_csv", [](const RailResult& r) { return r.envelope_csv; }, "the text of vbi rail's envelope.csv")
       .def("summary_json", [](const RailResult& r) { return r.summary_json; }, "the text of vbi rail's summary.json")
+      .def("interaction_csv", [](const RailResult& r) { return r.interaction_csv; },
+           "the text of vbi rail's interaction.csv (real trains as vehicles; '' without rail.interaction_trains)")
       .def("report_md", [](const RailResult& r) { return r.report_md; },
            "the text of vbi rail's report.md (without figures: vbi plot draws them from a result directory)")
       .def("__getitem__", [](const RailResult& r, const std::string& name) -> py::object {

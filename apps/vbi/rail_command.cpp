@@ -79,8 +79,11 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   const auto lock = claim_result_dir(dir, {}, o.force, refused);
   if (!lock) return refused;
   const fs::path runs_dir = dir / "runs";
+  // The files the check writes (interaction.csv with interaction trains only).
+  std::vector<std::string> outputs{"envelope.csv", "summary.json", "report.md"};
+  if (!s.interaction.empty()) outputs.emplace_back("interaction.csv");
   // --resume replaces the report of the check it finishes, never a user's file of that name.
-  if (resume && refuse_foreign(dir, {"envelope.csv", "summary.json", "report.md"}, o.force)) return exit_bad_input;
+  if (resume && refuse_foreign(dir, outputs, o.force)) return exit_bad_input;
   if (!resume) {
     // No summary.json (written last) but run records: a check that stopped part-way.
     if (!o.force && !fs::exists(dir / "summary.json") && fs::exists(runs_dir) && !fs::is_empty(runs_dir)) {
@@ -88,12 +91,12 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
                  runs_dir.string());
       return exit_bad_input;
     }
-    if (refuse_existing(dir, {"envelope.csv", "summary.json", "report.md"}, o.force)) return exit_bad_input;
+    if (refuse_existing(dir, outputs, o.force)) return exit_bad_input;
   }
   try {
     if (!resume) {
       remove_sweep_records(dir);  // only the records vbi wrote
-      for (const char* f : {"envelope.csv", "summary.json", "report.md"}) fs::remove(dir / f);
+      for (const std::string& f : outputs) fs::remove(dir / f);
     }
     make_dir(runs_dir);
   } catch (const std::exception& e) {
@@ -101,7 +104,8 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     return exit_output;
   }
   const auto& trains = s.spec.rail->trains;
-  const std::size_t total = s.speeds_m_per_s.size() * trains.size();
+  const std::size_t hslm_total = s.speeds_m_per_s.size() * trains.size();
+  const std::size_t total = rail_point_count(s);
   const auto start = std::chrono::steady_clock::now();
   const PollingScope polling;
   std::mutex print_mutex;
@@ -139,6 +143,53 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
       return p;
     };
   }
+  // A real train's record: its vehicle run's peaks and the moving forces' (RailInteractionPoint),
+  // at index trains x speeds + m.
+  const auto interaction_hash = [&](std::size_t m) {
+    const std::size_t n = s.speeds_m_per_s.size();
+    return rail_interaction_hash(s.spec.info, s.interaction[m / n], s.speeds_m_per_s[m % n]);
+  };
+  constexpr std::size_t interaction_scalars = 8;
+  if (resume) {
+    hooks.interaction_reuse = [&](std::size_t m) -> std::optional<RailInteractionPoint> {
+      const auto previous = read_sweep_record(sweep_record_path(dir, hslm_total + m));
+      if (!previous || previous->case_hash != interaction_hash(m) || previous->vbi_version != version() ||
+          (previous->status != "ok" && previous->status != "failed") || previous->scalars.size() != interaction_scalars) {
+        return std::nullopt;
+      }
+      const auto& v = previous->scalars;
+      RailInteractionPoint p;
+      p.status = previous->status;
+      p.message = previous->message;
+      p.acc = v[0].value, p.defl = v[1].value, p.body_acc = v[2].value;
+      p.body_car = std::isfinite(v[3].value) ? static_cast<int>(v[3].value) : 0;
+      p.forces_acc = v[4].value, p.forces_defl = v[5].value, p.dzeta_acc = v[6].value, p.dzeta_defl = v[7].value;
+      ++reused;
+      return p;
+    };
+  }
+  hooks.interaction_finished = [&](std::size_t m, const RailInteractionPoint& p) {
+    if (p.status == to_string(RunStatus::Interrupted)) return;
+    const fs::path record_file = sweep_record_path(dir, hslm_total + m);
+    try {
+      const std::vector<SummaryScalar> values{{"acc_m_per_s2", p.acc},
+                                              {"defl_m", p.defl},
+                                              {"body_acc_m_per_s2", p.body_acc},
+                                              {"body_acc_car", p.body_car > 0 ? p.body_car : NAN},
+                                              {"forces_acc_m_per_s2", p.forces_acc},
+                                              {"forces_defl_m", p.forces_defl},
+                                              {"forces_dzeta_acc_m_per_s2", p.dzeta_acc},
+                                              {"forces_dzeta_defl_m", p.dzeta_defl}};
+      write_sweep_record(record_file, {interaction_hash(m), version(), p.status, p.message, values, s.spec.info.inputs});
+      const std::lock_guard guard(written_mutex);
+      written_records.push_back(record_file);
+    } catch (const std::exception& e) {
+      if (++unsaved == 1) {
+        const std::lock_guard guard(print_mutex);
+        fmt::print(stderr, "error: the record of run {} was not saved ({}); --resume would redo it\n", hslm_total + m, e.what());
+      }
+    }
+  };
   hooks.finished = [&](std::size_t k, const RailPoint& p) {
     if (p.status == to_string(RunStatus::Interrupted)) return;
     const fs::path record_file = sweep_record_path(dir, k);
@@ -163,11 +214,12 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   };
   if (progress) {
     hooks.progress = [&](std::size_t finished, std::size_t all, std::size_t k) {
-      if (finished % 20 != 0 && finished != all) return;
+      // Every real train's run (seconds each), every 20th moving-force run (milliseconds).
+      if (finished % 20 != 0 && finished != all && k < hslm_total) return;
       const std::lock_guard guard(print_mutex);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      fmt::print(stderr, "\r\033[Krail: {}/{} runs ({}), {:.1f} s", finished, all,
-                 trains[k / s.speeds_m_per_s.size()].name, elapsed);
+      fmt::print(stderr, "\r\033[Krail: {}/{} runs ({}{}), {:.1f} s", finished, all, rail_point_train(s, k),
+                 k < hslm_total ? "" : ", vehicles", elapsed);
     };
   }
   const RailCheckRuns check = run_rail_check(s, jobs, stop_flag(), hooks);
@@ -184,11 +236,13 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   try {
     flush_files(written_records);
     write_file_atomically(dir / "envelope.csv", rail_envelope_csv(s, points));
-    write_file_atomically(dir / "report.md",
-                          rail_report_md(s, results, figures ? vbi::RailFigures::Linked : vbi::RailFigures::HowToMake));
+    if (!s.interaction.empty()) write_file_atomically(dir / "interaction.csv", rail_interaction_csv(s, check.interaction_points));
+    write_file_atomically(dir / "report.md", rail_report_md(s, results,
+                                                            figures ? vbi::RailFigures::Linked : vbi::RailFigures::HowToMake,
+                                                            check.interaction));
     // summary.json last: its presence says the check finished writing.
-    write_file_atomically(dir / "summary.json", rail_summary_json(s, results, wall, interrupted));
-    record_written(dir, {"envelope.csv", "report.md", "summary.json"});  // what --resume may replace
+    write_file_atomically(dir / "summary.json", rail_summary_json(s, results, wall, interrupted, check.interaction));
+    record_written(dir, outputs);  // what --resume may replace
     flush_files({dir / kWrittenFilesName});
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -196,6 +250,7 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   }
   int not_ok = 0;
   for (const auto& x : results) not_ok += x.failed;
+  for (const auto& x : check.interaction) not_ok += x.failed;
   if (!o.quiet) {
     double worst = 0.0;
     std::string who;
@@ -208,10 +263,26 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
                "wrote {}\n",
                trains.size(), n_speeds, total, wall, worst, who, limit,
                not_ok || interrupted ? "incomplete" : worst <= limit ? "pass" : "FAIL", dir.string());
+    for (std::size_t i = 0; i < s.interaction.size(); ++i) {
+      const RailInteractionResult& x = check.interaction[i];
+      fmt::print("{} as vehicles x {} speeds: peak deck acceleration {:.3f} m/s^2 (moving forces {:.3f}{}), car body "
+                 "{:.3f} m/s^2{}\n",
+                 s.interaction[i].name, n_speeds, x.acc.value, x.forces_acc.value,
+                 s.beam_with_dzeta ? fmt::format(", with delta zeta {:.3f}", x.dzeta_acc.value) : std::string(),
+                 x.body_acc.value, x.failed ? fmt::format("; {} runs not ok", x.failed) : std::string());
+    }
     for (const auto& row : points) {
       for (const auto& p : row) {
         if (p.status != "ok" && p.status != "not_run") {
           fmt::print(stderr, "warning: a run failed: {}\n", p.message);
+          break;
+        }
+      }
+    }
+    for (const auto& row : check.interaction_points) {
+      for (const auto& p : row) {
+        if (p.status != "ok" && p.status != "not_run") {
+          fmt::print(stderr, "warning: a vehicle run failed: {}\n", p.message);
           break;
         }
       }
@@ -224,7 +295,7 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
       // Not drawn after all: the report says how, instead of linking missing files.
       fmt::print(stderr, "warning: the figures of {} were not drawn; report.md says how to make them\n", dir.string());
       try {
-        write_file_atomically(dir / "report.md", rail_report_md(s, results, vbi::RailFigures::HowToMake));
+        write_file_atomically(dir / "report.md", rail_report_md(s, results, vbi::RailFigures::HowToMake, check.interaction));
         record_written(dir, {"report.md"});
       } catch (const std::exception& e) {
         fmt::print(stderr, "error: {}\n", e.what());

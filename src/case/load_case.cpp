@@ -626,6 +626,7 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
   rail.determinant_length_m = r.optional_quantity("determinant_length", dim::length, Range::positive());
   rail.lm71_alpha = r.quantity_or("alpha", dim::dimensionless, 1.0, Range{0.0, 2.0, false, true});
   rail.dynamic_moment = r.boolean_or("dynamic_moment", false);
+  rail.interaction_trains = detail::read_interaction_trains(r);  // vehicle_reader.cpp
   r.finish();
   return rail;
 }
@@ -785,6 +786,7 @@ CaseSpec read_case(const toml::table& root, const SourceLocation& file) {
   if (auto r = top.table("rail")) {
     if (spec.load) top.fail("rail", "a [rail] check runs its own trains: give either [load] or [rail], not both");
     spec.rail = read_rail(*r, spec, total);
+    for (const auto& t : spec.rail->interaction_trains) spec.info.inputs.push_back({t.key, t.source_file, {}});
   }
   spec.probes = read_probes(top.tables("probes"), spec, total);
   if (spec.rail && !spec.probes.empty()) {

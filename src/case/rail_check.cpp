@@ -8,6 +8,8 @@
 
 #include "vbi/case/rail_check.hpp"
 
+#include "rail_interaction.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -132,9 +134,12 @@ RailSetup setup_rail(CaseSpec spec, const std::atomic<bool>* stop) {
   for (double f : s.frequencies_Hz) counted += mode_within_cutoff(f, s.cutoff_Hz) ? 1 : 0;
   s.modes_counted = counted;
   s.damping_ratio = std::numeric_limits<double>::quiet_NaN();
+  // The vehicle runs of the interaction trains keep the case's reduction, not the exact method's.
+  s.vehicle_reduction = spec.reduction;
   if (r.bridge_type) {
-    s.damping_ratio = en1991_2_damping_ratio(*r.bridge_type, longest) +
-                      (r.interaction_damping ? en1991_2_interaction_damping(longest) : 0.0);
+    s.zeta_without_dzeta = en1991_2_damping_ratio(*r.bridge_type, longest);
+    s.delta_zeta = en1991_2_interaction_damping(longest);
+    s.damping_ratio = s.zeta_without_dzeta + (r.interaction_damping ? s.delta_zeta : 0.0);
     // Rayleigh damping with ζ at mode 1 and at the highest mode counted: the modes between
     // get slightly less (the safe side), none that counts gets more.
     spec.beam.modal_damping = ModalDampingRatios{1, std::max(2, counted), s.damping_ratio, s.damping_ratio};
@@ -179,6 +184,7 @@ RailSetup setup_rail(CaseSpec spec, const std::atomic<bool>* stop) {
     for (double x : r.deck_x_m) spec.probes.push_back({fmt::format("moment_{:g}m", x), ProbeQuantity::Moment, x, 0.0});
   }
   s.spec = std::move(spec);
+  if (!s.spec.rail->interaction_trains.empty()) detail::setup_rail_interaction(s, counted);  // (spec was moved)
   return s;
 }
 
@@ -363,7 +369,7 @@ Json static_json(const RailSetup& s) {
 }  // namespace
 
 std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainResult>& results, double wall_s,
-                              bool interrupted) {
+                              bool interrupted, const std::vector<RailInteractionResult>& interaction) {
   const RailCheckSpec& r = *s.spec.rail;
   const double limit = en1990_deck_acceleration_limit_m_per_s2(r.ballasted);
   double worst = 0.0;
@@ -408,6 +414,10 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainRes
   j["static"] = static_json(s);
   j["trains"] = trains_json(s, results);
   j["runs"] = s.speeds_m_per_s.size() * results.size();
+  if (!s.interaction.empty()) {  // the real trains as vehicles (docs/rail.md, "The interaction model")
+    j["interaction"] = detail::rail_interaction_json(s, interaction);
+    j["interaction_runs"] = s.speeds_m_per_s.size() * s.interaction.size();
+  }
   j["wall_time_s"] = wall_s;
   // Non-finite numbers come out as null; bytes that are not UTF-8 (a file name) as U+FFFD.
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
@@ -449,7 +459,8 @@ std::string moment_section(const RailSetup& s, const std::vector<RailTrainResult
 }
 }  // namespace
 
-std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult>& results, RailFigures figures) {
+std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult>& results, RailFigures figures,
+                           const std::vector<RailInteractionResult>& interaction) {
   const RailCheckSpec& r = *s.spec.rail;
   const double limit = en1990_deck_acceleration_limit_m_per_s2(r.ballasted);
   const double L = s.determinant_length_m;
@@ -545,30 +556,58 @@ std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult
   }
   m += "\nA ratio above 1 means the HSLM dynamic effect governs over Φ₂ × LM71 for the deflection (§6.4.6.5(3)).\n";
   m += moment_section(s, results);
+  if (!s.interaction.empty()) m += detail::rail_interaction_report(s, interaction);
   m += "\nFiles: `envelope.csv` (speed, then each train's peak acceleration and deflection), `summary.json`.\n";
   return m;
+}
+
+std::size_t rail_point_count(const RailSetup& s) {
+  return s.speeds_m_per_s.size() * (s.spec.rail->trains.size() + s.interaction.size());
+}
+
+const std::string& rail_point_train(const RailSetup& s, std::size_t k) {
+  const std::size_t n = s.speeds_m_per_s.size(), hslm = n * s.spec.rail->trains.size();
+  return k < hslm ? s.spec.rail->trains.at(k / n).name : s.interaction.at((k - hslm) / n).name;
 }
 
 RailCheckRuns run_rail_check(const RailSetup& s, int jobs, const std::atomic<bool>* stop, const RailRunHooks& hooks) {
   const auto& trains = s.spec.rail->trains;
   const std::size_t n_speeds = s.speeds_m_per_s.size();
-  const std::size_t total = n_speeds * trains.size();
+  const std::size_t hslm_total = n_speeds * trains.size();
+  const std::size_t real_total = n_speeds * s.interaction.size();
+  const std::size_t total = hslm_total + real_total;
   const auto start = std::chrono::steady_clock::now();
   // One basis for every run: the beam, probes and reduction do not change with train or speed.
   const ExactModalBasis basis(rail_point_simulation(s, trains.front(), s.speeds_m_per_s.front()));
+  const RailInteractionBases bases = rail_interaction_bases(s);
   RailCheckRuns out;
   out.points.assign(trains.size(), std::vector<RailPoint>(n_speeds));
+  out.interaction_points.assign(s.interaction.size(), std::vector<RailInteractionPoint>(n_speeds));
   const auto stopped = [stop] { return stop != nullptr && stop->load(); };
   std::atomic<std::size_t> next{0}, done{0};
   auto worker = [&] {
-    for (std::size_t k = next++; k < total && !stopped(); k = next++) {
-      const std::size_t t = k / n_speeds, j = k % n_speeds;
-      std::optional<RailPoint> reused = hooks.reuse ? hooks.reuse(k) : std::nullopt;
-      if (reused) {
-        out.points[t][j] = std::move(*reused);
+    // The vehicle runs (seconds each) are taken first, the moving-force runs (milliseconds)
+    // fill in behind them: no thread is left alone with a long run at the end.
+    for (std::size_t q = next++; q < total && !stopped(); q = next++) {
+      const std::size_t k = q < real_total ? hslm_total + q : q - real_total;
+      if (k >= hslm_total) {
+        const std::size_t m = k - hslm_total, i = m / n_speeds, j = m % n_speeds;
+        std::optional<RailInteractionPoint> reused = hooks.interaction_reuse ? hooks.interaction_reuse(m) : std::nullopt;
+        if (reused) {
+          out.interaction_points[i][j] = std::move(*reused);
+        } else {
+          out.interaction_points[i][j] = run_rail_interaction_point(s, bases, i, s.speeds_m_per_s[j], stop);
+          if (hooks.interaction_finished) hooks.interaction_finished(m, out.interaction_points[i][j]);
+        }
       } else {
-        out.points[t][j] = run_rail_point(s, basis, trains[t], s.speeds_m_per_s[j], stop);
-        if (hooks.finished) hooks.finished(k, out.points[t][j]);
+        const std::size_t t = k / n_speeds, j = k % n_speeds;
+        std::optional<RailPoint> reused = hooks.reuse ? hooks.reuse(k) : std::nullopt;
+        if (reused) {
+          out.points[t][j] = std::move(*reused);
+        } else {
+          out.points[t][j] = run_rail_point(s, basis, trains[t], s.speeds_m_per_s[j], stop);
+          if (hooks.finished) hooks.finished(k, out.points[t][j]);
+        }
       }
       const std::size_t finished = ++done;
       if (hooks.progress) hooks.progress(finished, total, k);
@@ -594,7 +633,13 @@ RailCheckRuns run_rail_check(const RailSetup& s, int jobs, const std::atomic<boo
       if (p.status.empty()) p = {"not_run", "interrupted before this run", NAN, NAN, {}, {}, {}};
     }
   }
+  for (auto& row : out.interaction_points) {
+    for (auto& p : row) {
+      if (p.status.empty()) p.status = "not_run", p.message = "interrupted before this run";
+    }
+  }
   for (std::size_t t = 0; t < trains.size(); ++t) out.trains.push_back(rail_train_result(s, trains[t], out.points[t]));
+  for (const auto& row : out.interaction_points) out.interaction.push_back(rail_interaction_result(s, row));
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

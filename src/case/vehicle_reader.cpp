@@ -8,7 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -523,6 +526,78 @@ VehicleCase read_vehicle_case(TableReader& top, const SourceLocation& file, doub
     VehicleProbe p;
     p.beam = {"midspan", ProbeQuantity::Deflection, default_probe_x_m};
     out.probes.push_back(p);
+  }
+  return out;
+}
+
+std::vector<RailInteractionTrain> read_interaction_trains(TableReader& rail) {
+  std::vector<RailInteractionTrain> out;
+  const toml::node* list_node = rail.node("interaction_trains");
+  if (list_node == nullptr) return out;
+  const std::string key = rail.key_path("interaction_trains");
+  const auto* list = list_node->as_array();
+  if (list == nullptr || list->empty()) {
+    rail.fail("interaction_trains", "expected a list of train files, e.g. [\"trains/ice3.toml\"] (each with a [[vehicles]] "
+                                    "type = \"train\")");
+  }
+  for (const auto& item : *list) {
+    const auto* text = item.as_string();
+    if (text == nullptr) rail.fail_node(item, key, "expected a train file's path (a string)");
+    std::filesystem::path p(text->get());
+    if (p.is_relative()) p = std::filesystem::path(rail.file().file).parent_path() / p;
+    const std::string path = p.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) {
+      rail.fail_node(item, key, fmt::format("cannot open the train file {} (a case file with a [[vehicles]] type = \"train\")",
+                                            path));
+    }
+    constexpr std::uintmax_t max_bytes = 16u << 20;  // as read_case_text
+    if (std::filesystem::file_size(p, ec) > max_bytes) rail.fail_node(item, key, fmt::format("{} is larger than 16 MiB", path));
+    std::ifstream in(p, std::ios::binary);
+    if (!in) rail.fail_node(item, key, fmt::format("cannot open the train file {}", path));
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string train_text = bytes.str();
+    toml::table root;
+    try {
+      root = toml::parse(train_text, path);
+    } catch (const toml::parse_error& e) {
+      const auto& src = e.source();
+      throw CaseError(SourceLocation{path, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)}, "",
+                      fmt::format("TOML syntax error: {}", e.description()));
+    }
+    const SourceLocation file{path, 0, 0};
+    TableReader top(root, "", file);  // only [[vehicles]] is read: no finish()
+    std::vector<TableReader> vehicles = top.tables("vehicles");
+    if (vehicles.size() != 1) {
+      rail.fail_node(item, key,
+                     vehicles.empty() ? fmt::format("{} has no [[vehicles]]: a train file holds one [[vehicles]] type = "
+                                                    "\"train\" (see cases/trains/)",
+                                                    path)
+                                      : fmt::format("{} has {} [[vehicles]]: a train file holds one train", path,
+                                                    vehicles.size()));
+    }
+    const toml::node* type = vehicles.front().raw().get("type");
+    const std::string type_name = type != nullptr && type->is_string() ? type->as_string()->get() : "multibody";
+    if (type_name != "train" && type_name != "railcar") {
+      rail.fail_node(item, key, fmt::format("{}: its [[vehicles]] is of type \"{}\", not a train (type = \"train\" or "
+                                            "\"railcar\")",
+                                            path, type_name));
+    }
+    VehicleGroup group;
+    RailInteractionTrain train;
+    train.cars = read_vehicle(vehicles.front(), 0, group, file);
+    train.name = group.name;
+    train.source_file = path;
+    train.key = key;
+    for (const RailInteractionTrain& other : out) {
+      if (other.name == train.name) {
+        rail.fail_node(item, key, fmt::format("{}: another interaction train is named \"{}\" (the names label the "
+                                              "columns): give its [[vehicles]] another name",
+                                              path, train.name));
+      }
+    }
+    out.push_back(std::move(train));
   }
   return out;
 }

@@ -31,4 +31,11 @@ using BeamProbeReader = std::function<std::vector<Probe>(std::vector<TableReader
 [[nodiscard]] VehicleCase read_vehicle_case(TableReader& top, const SourceLocation& file, double default_probe_x_m,
                                             const BeamProbeReader& beam_probes);
 
+/// [rail] interaction_trains = ["trains/ice3.toml", ...]: each file (relative to the case file's
+/// folder) is parsed as TOML and only its [[vehicles]] are read, as a vehicle case reads them: one
+/// table of type "train" or "railcar" (its beam, probes, integrator and output are the file's own
+/// business, not the check's). Errors name the key and the list item (a missing file, a file
+/// with no train or more than one) or the train file's own line (a bad key in its cars).
+[[nodiscard]] std::vector<RailInteractionTrain> read_interaction_trains(TableReader& rail);
+
 }  // namespace vbi::detail

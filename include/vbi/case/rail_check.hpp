@@ -17,8 +17,26 @@
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/case/case_spec.hpp"
 #include "vbi/simulate/exact_moving_load.hpp"
+#include "vbi/simulate/vehicle_spec.hpp"
 
 namespace vbi {
+
+/// A real train of interaction_trains (RailCheckSpec), ready to run at any speed.
+struct RailInteractionSetup {
+  std::string name;
+  /// Its cars with the leading wheel rail_interaction_lead_in_m before the deck (x < 0); each
+  /// run sets their speed.
+  std::vector<VehicleSpec> cars;
+  std::vector<std::string> car_names;  ///< "car1", "car2", ... (a single railcar: its name)
+  std::vector<int> car_body;           ///< the index of each car's "body" in its model
+  double length_m = 0.0;               ///< from the leading wheel to the last
+  /// The static wheel loads of the same train (the vehicles' initial statics at rest on level
+  /// ground: VehicleBridgeSystem::static_axle_loads), as a train of moving axle forces.
+  Train axle_loads;
+};
+
+/// How far before the deck (x = 0) the leading wheel of a real train starts, m.
+inline constexpr double rail_interaction_lead_in_m = 1.0;
 
 /// What the check derives from the case before any train runs.
 struct RailSetup {
@@ -41,6 +59,20 @@ struct RailSetup {
   double il_step_m = 0.0;
   std::vector<double> lm71_moment_Nm;  ///< α · LM71's moment extreme at each deck probe
   std::string moment_note;
+  // The interaction model (interaction_trains; empty otherwise).
+  std::vector<RailInteractionSetup> interaction;
+  /// The beam with Table 6.6's ζ (without Δζ) or [beam.damping]'s: the vehicle runs and the
+  /// moving loads "without Δζ". Null without interaction trains.
+  std::shared_ptr<const BeamModel> beam_without_dzeta;
+  /// With ζ + Δζ (§6.4.6.3.1(3)): the moving loads "with Δζ". Null without interaction trains
+  /// and when [beam.damping] gives the damping (no Table 6.6 ζ to add Δζ to).
+  std::shared_ptr<const BeamModel> beam_with_dzeta;
+  double zeta_without_dzeta = std::numeric_limits<double>::quiet_NaN();  ///< Table 6.6's ζ
+  double delta_zeta = std::numeric_limits<double>::quiet_NaN();          ///< Δζ for L
+  /// The vehicle runs' beam reduction (the case's [beam.reduction], not the exact method's).
+  BeamReduction vehicle_reduction;
+  /// The vehicle runs' integrator: generalised-α, rtol = atol = 1e-3 (the shipped train files').
+  IntegratorOptions vehicle_integrator;
 };
 
 /// One train at one speed: its status and the peaks over the deck probes.
@@ -52,6 +84,31 @@ struct RailPoint {
   std::vector<double> defl_at;    ///< max |w| at each deck probe
   std::vector<double> static_at;  ///< |the static extreme| at each deck probe (0: none)
   std::vector<double> moment;  ///< max |M| at each deck probe (none with a continuous foundation)
+};
+
+/// One real train (interaction_trains) at one speed: the vehicle run's status and peaks, and the
+/// same train's static axle loads as moving forces without and with Δζ (exact method).
+struct RailInteractionPoint {
+  std::string status;   ///< the vehicle run's ("ok", "failed", "error", "interrupted", "not_run")
+  std::string message;
+  double acc = std::numeric_limits<double>::quiet_NaN();       ///< deck, with the EN cut-off
+  double defl = std::numeric_limits<double>::quiet_NaN();      ///< deck
+  double body_acc = std::numeric_limits<double>::quiet_NaN();  ///< max |ay| over the car bodies
+  int body_car = 0;                                            ///< which car (1-based; 0: none)
+  double forces_acc = std::numeric_limits<double>::quiet_NaN();   ///< moving axle forces, ζ
+  double forces_defl = std::numeric_limits<double>::quiet_NaN();
+  double dzeta_acc = std::numeric_limits<double>::quiet_NaN();    ///< moving axle forces, ζ + Δζ
+  double dzeta_defl = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// One real train over every speed: each peak and the speed it is at (NaN speeds: none).
+struct RailInteractionResult {
+  struct Peak {
+    double value = 0.0, speed = std::numeric_limits<double>::quiet_NaN();
+    int car = 0;  ///< body acceleration: the car (1-based)
+  };
+  Peak acc, defl, body_acc, forces_acc, forces_defl, dzeta_acc, dzeta_defl;
+  int failed = 0;  ///< vehicle runs not ok
 };
 
 /// One train over every speed: its peaks, the speeds they are at, φ'dyn, static values.
@@ -76,20 +133,52 @@ struct RailTrainResult {
                                        double speed, const std::atomic<bool>* stop = nullptr);
 [[nodiscard]] RailTrainResult rail_train_result(const RailSetup& s, const Train& train, const std::vector<RailPoint>& runs);
 
-/// What vbi rail adds to the runs. Point k is train k / speeds at speed k % speeds. Called
-/// from the worker threads, at the same time for different k.
+/// The vehicle run of real train `i` at `speed`: its cars on the beam without Δζ, the deck
+/// probes (acceleration with Probe::cutoff_Hz = the check's cut-off, deflection) and each car
+/// body's vertical acceleration; to the last wheel's leaving plus after_exit.
+[[nodiscard]] VehicleSimulationSpec rail_interaction_simulation(const RailSetup& s, std::size_t i, double speed);
+/// The moving-force run of real train `i`'s static axle loads at `speed` on `beam` (exact method).
+[[nodiscard]] SimulationSpec rail_interaction_forces_simulation(const RailSetup& s, const BeamModel& beam, std::size_t i,
+                                                                double speed);
+/// A real train's record hash: the case as loaded (its inputs include the train file), the train and the speed.
+[[nodiscard]] std::string rail_interaction_hash(const CaseInfo& info, const RailInteractionSetup& train, double speed);
+/// The exact bases of the moving-force comparison (without, with Δζ: null when not applicable).
+struct RailInteractionBases {
+  std::unique_ptr<ExactModalBasis> without_dzeta, with_dzeta;
+};
+[[nodiscard]] RailInteractionBases rail_interaction_bases(const RailSetup& s);
+/// Real train `i` at `speed`: the vehicle run and the two moving-force runs; an exception
+/// becomes status "error" with its message.
+[[nodiscard]] RailInteractionPoint run_rail_interaction_point(const RailSetup& s, const RailInteractionBases& bases,
+                                                              std::size_t i, double speed,
+                                                              const std::atomic<bool>* stop = nullptr);
+[[nodiscard]] RailInteractionResult rail_interaction_result(const RailSetup& s, const std::vector<RailInteractionPoint>& runs);
+
+/// What vbi rail adds to the runs. Point k is train k / speeds at speed k % speeds; with
+/// interaction trains, point trains × speeds + m is real train m / speeds at speed m % speeds
+/// (rail_point_count). Called from the worker threads, at the same time for different k.
 struct RailRunHooks {
   /// A result to take instead of running point k (a run record), or none.
   std::function<std::optional<RailPoint>(std::size_t k)> reuse;
   /// Point k was run (not reused).
   std::function<void(std::size_t k, const RailPoint& p)> finished;
+  /// The same for real train m / speeds at speed m % speeds (point trains × speeds + m).
+  std::function<std::optional<RailInteractionPoint>(std::size_t m)> interaction_reuse;
+  std::function<void(std::size_t m, const RailInteractionPoint& p)> interaction_finished;
   /// `done` of `total` points are finished, k the last.
   std::function<void(std::size_t done, std::size_t total, std::size_t k)> progress;
 };
 
+/// Every point of the check: trains × speeds, then real trains × speeds.
+[[nodiscard]] std::size_t rail_point_count(const RailSetup& s);
+/// The name of point k's train (HSLM or real).
+[[nodiscard]] const std::string& rail_point_train(const RailSetup& s, std::size_t k);
+
 struct RailCheckRuns {
   std::vector<std::vector<RailPoint>> points;  ///< [train][speed]; "not_run" where a stop came first
   std::vector<RailTrainResult> trains;
+  std::vector<std::vector<RailInteractionPoint>> interaction_points;  ///< [real train][speed]
+  std::vector<RailInteractionResult> interaction;
   bool interrupted = false;  ///< `stop` was raised
   double wall_s = 0.0;
   int threads = 1;
@@ -102,13 +191,18 @@ struct RailCheckRuns {
 
 /// envelope.csv: speed, then each train's peak acceleration and deflection.
 [[nodiscard]] std::string rail_envelope_csv(const RailSetup& s, const std::vector<std::vector<RailPoint>>& points);
-/// summary.json: verdict, margin, the static side, per train.
+/// interaction.csv (interaction trains only): speed, then per real train the vehicle run's
+/// deck acceleration (cut-off), deflection, car-body acceleration and its car, and the moving
+/// axle forces' acceleration and deflection without and with Δζ.
+[[nodiscard]] std::string rail_interaction_csv(const RailSetup& s, const std::vector<std::vector<RailInteractionPoint>>& points);
+/// summary.json: verdict, margin, the static side, per train; "interaction" per real train.
 [[nodiscard]] std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainResult>& results,
-                                            double wall_s, bool interrupted);
+                                            double wall_s, bool interrupted,
+                                            const std::vector<RailInteractionResult>& interaction = {});
 /// Whether report.md links the figures vbi plot draws, says how to make them (matplotlib
 /// missing, --no-plot), or, for a report without a directory (vbi.rail), which command draws them.
 enum class RailFigures { Linked, HowToMake, NoDirectory };
 [[nodiscard]] std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult>& results,
-                                         RailFigures figures);
+                                         RailFigures figures, const std::vector<RailInteractionResult>& interaction = {});
 
 }  // namespace vbi

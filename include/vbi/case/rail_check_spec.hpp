@@ -3,16 +3,28 @@
 // trains, over which speeds, on which track, with which damping, at which deck points.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "vbi/loads/train.hpp"
 #include "vbi/rail/damping.hpp"
+#include "vbi/vehicle/vehicle_spec.hpp"
 
 namespace vbi {
 
 /// The most speeds a check's grid may hold (`speeds`' COUNT, and the default grid that
 /// max_line_speed makes): 100,000 speeds × 10 trains is hours of runs.
 inline constexpr int rail_max_speeds = 100000;
+
+/// A real train of interaction_trains: the [[vehicles]] table (type = "train" or "railcar") of a
+/// train file, built as the vehicle reader builds it (one vehicle per car), at the file's start
+/// and speed; the check moves it to each speed of the grid (docs/rail.md, "The interaction model").
+struct RailInteractionTrain {
+  std::string name;         ///< the [[vehicles]] name ("ice3"): the columns and summary.json's key
+  std::string source_file;  ///< the train file, resolved against the case file's folder
+  std::string key;          ///< "rail.interaction_trains" (CaseInput::key)
+  std::vector<VehicleSpec> cars;  ///< front to rear, one vehicle per car
+};
 
 struct RailCheckSpec {
   /// default: HSLM-A1 … A10 (and HSLM-B when hslm_b is given); HSLM-B alone for a single
@@ -34,6 +46,10 @@ struct RailCheckSpec {
   /// Bending-moment probes in every run, for the moment's own φ'dyn; false (the default): the
   /// moment side with the deflection's φ'dyn, and the check a sixth to a fifth faster.
   bool dynamic_moment = false;
+  /// interaction_trains = ["trains/ice3.toml", ...]: real trains as multibody vehicles at every
+  /// speed beside the trains above, with the same trains as moving axle forces (with and
+  /// without Δζ) for comparison; results in interaction.csv and summary.json's "interaction".
+  std::vector<RailInteractionTrain> interaction_trains;
 };
 
 }  // namespace vbi
