@@ -175,7 +175,7 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
       const std::vector<SummaryScalar> values{{"acc_m_per_s2", p.acc},
                                               {"defl_m", p.defl},
                                               {"body_acc_m_per_s2", p.body_acc},
-                                              {"body_acc_car", p.body_car > 0 ? p.body_car : NAN},
+                                              {"body_acc_car", p.body_car > 0 ? static_cast<double>(p.body_car) : std::nan("")},
                                               {"forces_acc_m_per_s2", p.forces_acc},
                                               {"forces_defl_m", p.forces_defl},
                                               {"forces_dzeta_acc_m_per_s2", p.dzeta_acc},

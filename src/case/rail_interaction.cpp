@@ -350,10 +350,7 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
   const auto kmh = [](const RailInteractionResult::Peak& p) {
     return std::isfinite(p.speed) ? fmt::format("{:.1f}", 3.6 * p.speed) : std::string("—");
   };
-  std::string m = "
-## Real trains: the interaction model
-
-";
+  std::string m = "\n## Real trains: the interaction model\n\n";
   m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
                    "bodies, bogies and wheelsets on their suspensions, Hertz wheels rolling on the deck) on the deck with "
                    "ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; the deck acceleration counts the "
@@ -361,37 +358,27 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
                    "(the exact method of the HSLM runs) with ζ",
                    s.speeds_m_per_s.size(), 100 * (std::isfinite(s.zeta_without_dzeta) ? s.zeta_without_dzeta : s.damping_ratio),
                    s.cutoff_Hz);
-  m += s.beam_with_dzeta ? fmt::format(" and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).
-
-",
+  m += s.beam_with_dzeta ? fmt::format(" and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).\n\n",
                                        100 * (s.zeta_without_dzeta + s.delta_zeta), 100 * s.delta_zeta, s.span_for_damping_m)
-                         : std::string(" ([beam.damping] gives the damping: no Δζ to compare).
-
-");
+                         : std::string(" ([beam.damping] gives the damping: no Δζ to compare).\n\n");
   m += "| train | cars | deck acc, interaction (m/s²) | at (km/h) | moving forces, ζ (m/s²) | moving forces, ζ + Δζ (m/s²) | "
-       "deflection, interaction (mm) | moving forces (mm) | car body acc (m/s²) | car | at (km/h) |
-"
-       "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|
-";
+       "deflection, interaction (mm) | moving forces (mm) | car body acc (m/s²) | car | at (km/h) |\n"
+       "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
   for (std::size_t t = 0; t < results.size() && t < s.interaction.size(); ++t) {
     const RailInteractionResult& x = results[t];
     const RailInteractionSetup& train = s.interaction[t];
     const std::string car = x.body_acc.car > 0 ? train.car_names.at(static_cast<std::size_t>(x.body_acc.car - 1)) : "—";
-    m += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |
-", train.name, train.cars.size(),
+    m += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", train.name, train.cars.size(),
                      num(x.acc, 1, "{:.3f}"), kmh(x.acc), num(x.forces_acc, 1, "{:.3f}"),
                      s.beam_with_dzeta ? num(x.dzeta_acc, 1, "{:.3f}") : std::string("—"), num(x.defl, 1e3, "{:.3f}"),
                      num(x.forces_defl, 1e3, "{:.3f}"), num(x.body_acc, 1, "{:.3f}"), car, kmh(x.body_acc));
   }
-  m += "
-";
+  m += "\n";
   for (std::size_t t = 0; t < results.size() && t < s.interaction.size(); ++t) {
     const RailInteractionResult& x = results[t];
     const std::string& name = s.interaction[t].name;
     if (!std::isfinite(x.acc.speed) || !std::isfinite(x.forces_acc.speed)) {
-      m += fmt::format("{}: no finished vehicle run to compare.
-
-", name);
+      m += fmt::format("{}: no finished vehicle run to compare.\n\n", name);
       continue;
     }
     const double gain = x.forces_acc.value > 0.0 ? 1 - x.acc.value / x.forces_acc.value : nan_value;
@@ -404,18 +391,13 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
       m += fmt::format("; Δζ assumed {:.0f} % less ({:.3f} m/s²): it {} what the interaction gave on this deck",
                        100 * assumed, x.dzeta_acc.value, assumed <= gain ? "stays on the safe side of" : "claims more than");
     }
-    m += fmt::format(". Car body: {:.3f} m/s² at most (EN 1990 A2.4.4.3, Table A2.9: {}).
-
-",
+    m += fmt::format(". Car body: {:.3f} m/s² at most (EN 1990 A2.4.4.3, Table A2.9: {}).\n\n",
                      std::isfinite(x.body_acc.speed) ? x.body_acc.value : nan_value,
                      en1990_comfort_level(std::isfinite(x.body_acc.speed) ? x.body_acc.value : nan_value));
-    if (x.failed > 0) m += fmt::format("{}: {} vehicle run(s) did not finish (nan in interaction.csv).
-
-", name, x.failed);
+    if (x.failed > 0) m += fmt::format("{}: {} vehicle run(s) did not finish (nan in interaction.csv).\n\n", name, x.failed);
   }
   m += "File: `interaction.csv` (speed, then per real train the vehicle run's deck acceleration, deflection, car-body "
-       "acceleration and its car, and the moving forces' acceleration and deflection without and with Δζ).
-";
+       "acceleration and its car, and the moving forces' acceleration and deflection without and with Δζ).\n";
   return m;
 }
 
