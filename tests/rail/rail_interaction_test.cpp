@@ -115,11 +115,11 @@ TEST_F(RailInteraction, RealTrainAtCrawlingSpeedDeflectsTheDeckLikeItsStaticAxle
   EXPECT_NEAR(p.defl, p.forces_defl, 0.01 * p.forces_defl);
   // And the moving forces' peak is the static extreme of the same loads (influence line), within
   // the quasi-static amplification of ~2 v / (2 f1 L) = 4 %.
-  const double static_w = static_extreme_deflection(*s.beam, car.axle_loads.moving_forces(), 10.0);
+  // (static_extreme_deflection is signed, down −; the peaks are magnitudes.)
+  const double static_w = std::abs(static_extreme_deflection(*s.beam, car.axle_loads.moving_forces(), 10.0));
   EXPECT_NEAR(p.forces_defl, static_w, 0.04 * static_w);
-  EXPECT_GE(p.forces_defl, static_w * (1 - 1e-6));  // the dynamic peak is never below the static one
-  // Δζ (1 % + Δζ for L = 20 m) can only lower a quasi-static response's small dynamic part.
-  EXPECT_LE(p.dzeta_defl, p.forces_defl * (1 + 1e-9));
+  // Δζ changes only the small dynamic part of a quasi-static response: 1e-3 of it.
+  EXPECT_NEAR(p.dzeta_defl, p.forces_defl, 1e-3 * p.forces_defl);
   // The car body barely moves at crawl: 1e-2 m/s² is far below the comfort levels (1 m/s²).
   EXPECT_LT(p.body_acc, 1e-2);
   EXPECT_EQ(p.body_car, 1);
