@@ -627,6 +627,23 @@ RailCheckSpec read_rail(TableReader& r, const CaseSpec& spec, double total_lengt
   rail.lm71_alpha = r.quantity_or("alpha", dim::dimensionless, 1.0, Range{0.0, 2.0, false, true});
   rail.dynamic_moment = r.boolean_or("dynamic_moment", false);
   rail.interaction_trains = detail::read_interaction_trains(r);  // vehicle_reader.cpp
+  rail.interaction_model = r.enum_or("interaction_model", rail_interaction_model_names, RailInteractionModel::Modal);
+  if (r.has("interaction_model") && rail.interaction_trains.empty()) {
+    r.fail("interaction_model", "says how the interaction_trains cross: give interaction_trains too");
+  }
+  for (const RailInteractionTrain& t : rail.interaction_trains) {
+    if (t.wheel.traction != WheelTraction::FreeRolling) {
+      r.fail("interaction_trains", fmt::format("{}: a braked or driven train does not cross at a constant speed: remove "
+                                               "its braking or drive_torque for the rail check",
+                                               t.source_file));
+    }
+    if (rail.interaction_model == RailInteractionModel::Modal && is_rigid(t.wheel.law)) {
+      r.fail("interaction_trains", fmt::format("{}: rigid wheels (contact = \"rigid\"): the modal interaction model needs "
+                                               "compliant ones (\"hertz\", the default, or \"linear\"), or give "
+                                               "interaction_model = \"multibody\"",
+                                               t.source_file));
+    }
+  }
   r.finish();
   return rail;
 }

@@ -79,6 +79,23 @@ CaseSpec interaction_case(const RailSetup& s, std::size_t i, double speed) {
   return c;
 }
 
+/// The modal interaction model of real train `t`: its cars' parameters and wheels on the beam
+/// without Δζ, the deck points, the check's cut-off and after_exit.
+ModalTrainSpec modal_train_spec(const RailSetup& s, const RailInteractionTrain& t) {
+  // (read_rail refused rigid wheels and braked or driven trains for this model.)
+  ModalTrainSpec m;
+  m.beam = s.beam_without_dzeta;
+  m.cars = t.railcars;
+  m.contact = t.wheel.law;
+  m.contact_damping_N_s_per_m = t.wheel.damping_N_s_per_m;
+  m.gravity_m_per_s2 = t.gravity_m_per_s2;
+  m.deck_x_m = s.spec.rail->deck_x_m;
+  m.acceleration_cutoff_Hz = s.cutoff_Hz;
+  m.lead_in_m = rail_interaction_lead_in_m;
+  m.after_exit_s = s.after_exit_s;
+  return m;
+}
+
 }  // namespace
 
 namespace detail {
@@ -129,13 +146,22 @@ void setup_rail_interaction(RailSetup& s, int counted) {
       train.car_names.push_back(dot == std::string::npos ? car.name : car.name.substr(dot + 1));
     }
     s.interaction.push_back(std::move(train));
-    // The static wheel loads at rest on the approach: the moving-load model of the same train.
     RailInteractionSetup& added = s.interaction.back();
+    added.axle_loads.name = t.name;
+    if (r.interaction_model == RailInteractionModel::Modal) {
+      try {
+        added.modal = std::make_shared<const ModalTrainModel>(modal_train_spec(s, t));
+      } catch (const std::invalid_argument& e) {
+        throw CaseError(SourceLocation{t.source_file, 0, 0}, t.key, fmt::format(": {}", e.what()));
+      }
+      added.axle_loads.axles = added.modal->static_axle_loads();
+      continue;
+    }
+    // The static wheel loads at rest on the approach: the moving-load model of the same train.
     const VehicleBridgeSystem system(rail_interaction_simulation(s, s.interaction.size() - 1, s.speeds_m_per_s.front()));
     const std::vector<MovingForce> loads = system.static_axle_loads();
     double front = -std::numeric_limits<double>::infinity();
     for (const MovingForce& f : loads) front = std::max(front, f.offset_m);
-    added.axle_loads.name = t.name;
     for (const MovingForce& f : loads) added.axle_loads.axles.push_back({front - f.offset_m, f.downward_N});
     std::sort(added.axle_loads.axles.begin(), added.axle_loads.axles.end(),
               [](const TrainAxle& a, const TrainAxle& b) { return a.behind_first_m < b.behind_first_m; });
@@ -204,6 +230,17 @@ RailInteractionPoint run_rail_interaction_point(const RailSetup& s, const RailIn
       std::tie(p.dzeta_acc, p.dzeta_defl) =
           force_peaks(run_exact(rail_interaction_forces_simulation(s, *s.beam_with_dzeta, i, speed), *bases.with_dzeta,
                                 nullptr, stop));
+    }
+    if (const auto& modal = s.interaction.at(i).modal) {
+      const ModalTrainResult r = modal->run(speed, stop);
+      p.status = to_string(r.status);
+      p.message = r.message;
+      p.acc = *std::max_element(r.acceleration_m_per_s2.begin(), r.acceleration_m_per_s2.end());
+      p.defl = *std::max_element(r.deflection_m.begin(), r.deflection_m.end());
+      const auto body = std::max_element(r.body_acceleration_m_per_s2.begin(), r.body_acceleration_m_per_s2.end());
+      p.body_acc = *body;
+      p.body_car = static_cast<int>(body - r.body_acceleration_m_per_s2.begin()) + 1;
+      return p;
     }
     const RunSummary r = run_vehicle_simulation(rail_interaction_simulation(s, i, speed), nullptr, stop);
     p.status = to_string(r.status);
@@ -312,6 +349,13 @@ nlohmann::ordered_json rail_interaction_json(const RailSetup& s, const std::vect
     j["axles"] = train.axle_loads.axles.size();
     j["weight_N"] = train.axle_loads.total_force_N();  // the static axle loads' sum
     j["length_m"] = train.length_m;
+    j["model"] = name_of(rail_interaction_model_names, r.interaction_model);
+    if (train.modal) {  // what the modal model ran with (docs/rail.md, "The interaction model")
+      j["time_step_s"] = train.modal->time_step_s();
+      j["modes_kept"] = train.modal->modes_kept();
+      j["modes_kept_up_to_Hz"] = train.modal->mode_frequencies_Hz().back();
+      j["wheel_hop_Hz"] = train.modal->highest_wheel_hop_Hz();
+    }
     peak_json(x.acc, "max_acc_m_per_s2", "speed_at_max_acc_m_per_s", j);
     j["acceleration_limit_m_per_s2"] = limit;
     const bool complete = x.failed == 0;
@@ -351,13 +395,28 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
     return std::isfinite(p.speed) ? fmt::format("{:.1f}", 3.6 * p.speed) : std::string("—");
   };
   std::string m = "\n## Real trains: the interaction model\n\n";
-  m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
-                   "bodies, bogies and wheelsets on their suspensions, Hertz wheels rolling on the deck) on the deck with "
-                   "ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; the deck acceleration counts the "
-                   "modes up to the cut-off of {:.2f} Hz. The same train's static axle loads then cross as moving forces "
-                   "(the exact method of the HSLM runs) with ζ",
-                   s.speeds_m_per_s.size(), 100 * (std::isfinite(s.zeta_without_dzeta) ? s.zeta_without_dzeta : s.damping_ratio),
-                   s.cutoff_Hz);
+  const double zeta = std::isfinite(s.zeta_without_dzeta) ? s.zeta_without_dzeta : s.damping_ratio;
+  if (r.interaction_model == RailInteractionModel::Modal && !s.interaction.empty() && s.interaction.front().modal) {
+    const ModalTrainModel& model = *s.interaction.front().modal;
+    m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as its cars: body and bogies "
+                     "in bounce and pitch and wheelsets in bounce on their suspensions (the linear model of the "
+                     "multibody railcar), each wheelset on its contact linearised at its static load, on the deck's "
+                     "lowest {} vertical modes (up to {:.1f} Hz; the wheel hop is at {:.1f} Hz) with ζ = {:.3f} % "
+                     "(without Δζ), Newmark's average acceleration at a step of {:.3g} ms; the deck acceleration counts "
+                     "the modes up to the cut-off of {:.2f} Hz. The same train's static axle loads then cross as moving "
+                     "forces (the exact method of the HSLM runs) with ζ",
+                     s.speeds_m_per_s.size(), model.modes_kept(), model.mode_frequencies_Hz().back(),
+                     model.highest_wheel_hop_Hz(), 100 * zeta, 1e3 * model.time_step_s(), s.cutoff_Hz);
+  } else {
+    // TODO(cut-off in vehicle runs, on main): the acceleration probes carry Probe::cutoff_Hz, which
+    // vehicle runs do not honour yet; until then the deck acceleration counts every mode.
+    m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
+                     "bodies, bogies and wheelsets on their suspensions, Hertz wheels rolling on the deck) on the FE deck "
+                     "with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; the deck acceleration counts "
+                     "every mode of the FE deck (vehicle runs do not yet filter it to the cut-off of {:.2f} Hz). The same "
+                     "train's static axle loads then cross as moving forces (the exact method of the HSLM runs) with ζ",
+                     s.speeds_m_per_s.size(), 100 * zeta, s.cutoff_Hz);
+  }
   m += s.beam_with_dzeta ? fmt::format(" and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).\n\n",
                                        100 * (s.zeta_without_dzeta + s.delta_zeta), 100 * s.delta_zeta, s.span_for_damping_m)
                          : std::string(" ([beam.damping] gives the damping: no Δζ to compare).\n\n");

@@ -222,6 +222,11 @@ struct VehicleGroup {
   std::size_t bodies_per_car = 0, joints_per_car = 0, wheels_per_car = 0;
   std::vector<std::string> wheel_names;
   bool built = false;  ///< by a builder (type other than "multibody")
+  /// type = "railcar" or "train": the cars' parameters, their wheels' template and gravity (what
+  /// the rail check's modal interaction model builds its linear cars from).
+  std::vector<RailcarParameters> railcars;
+  WheelSpec wheel;
+  double gravity_m_per_s2 = 0.0;
 };
 
 // [[vehicles]] type = "sprung_mass", "quarter_car", "half_car", "railcar", "train": the builder's
@@ -294,6 +299,9 @@ std::vector<VehicleSpec> read_built_vehicle(TableReader& v, const std::string& t
     } else {
       const std::vector<RailcarParameters> cars = read_cars(v, type);
       v.finish();
+      group.railcars = cars;
+      group.wheel = basics.wheel;
+      group.gravity_m_per_s2 = basics.gravity_m_per_s2;
       if (type == "railcar" && cars.size() == 1) {
         spec = build_railcar(basics, cars.front());
       } else {
@@ -588,6 +596,9 @@ std::vector<RailInteractionTrain> read_interaction_trains(TableReader& rail) {
     RailInteractionTrain train;
     train.cars = read_vehicle(vehicles.front(), 0, group, file);
     train.name = group.name;
+    train.railcars = group.railcars;
+    train.wheel = group.wheel;
+    train.gravity_m_per_s2 = group.gravity_m_per_s2;
     train.source_file = path;
     train.key = key;
     for (const RailInteractionTrain& other : out) {

@@ -17,6 +17,7 @@
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/case/case_spec.hpp"
 #include "vbi/simulate/exact_moving_load.hpp"
+#include "vbi/simulate/modal_train.hpp"
 #include "vbi/simulate/vehicle_spec.hpp"
 
 namespace vbi {
@@ -30,9 +31,11 @@ struct RailInteractionSetup {
   std::vector<std::string> car_names;  ///< "car1", "car2", ... (a single railcar: its name)
   std::vector<int> car_body;           ///< the index of each car's "body" in its model
   double length_m = 0.0;               ///< from the leading wheel to the last
-  /// The static wheel loads of the same train (the vehicles' initial statics at rest on level
-  /// ground: VehicleBridgeSystem::static_axle_loads), as a train of moving axle forces.
+  /// The static wheel loads of the same train at rest on level ground, as a train of moving
+  /// axle forces (the modal model's statics, or the multibody start's: the same to 1e-9).
   Train axle_loads;
+  /// interaction_model = "modal": the cars' linear model on the beam without Δζ (null otherwise).
+  std::shared_ptr<const ModalTrainModel> modal;
 };
 
 /// How far before the deck (x = 0) the leading wheel of a real train starts, m.
@@ -69,9 +72,10 @@ struct RailSetup {
   std::shared_ptr<const BeamModel> beam_with_dzeta;
   double zeta_without_dzeta = std::numeric_limits<double>::quiet_NaN();  ///< Table 6.6's ζ
   double delta_zeta = std::numeric_limits<double>::quiet_NaN();          ///< Δζ for L
-  /// The vehicle runs' beam reduction (the case's [beam.reduction], not the exact method's).
+  /// interaction_model = "multibody": the vehicle runs' beam reduction (the case's
+  /// [beam.reduction], not the exact method's) and integrator (generalised-α, rtol = atol = 1e-3,
+  /// the shipped train files').
   BeamReduction vehicle_reduction;
-  /// The vehicle runs' integrator: generalised-α, rtol = atol = 1e-3 (the shipped train files').
   IntegratorOptions vehicle_integrator;
 };
 
@@ -133,9 +137,9 @@ struct RailTrainResult {
                                        double speed, const std::atomic<bool>* stop = nullptr);
 [[nodiscard]] RailTrainResult rail_train_result(const RailSetup& s, const Train& train, const std::vector<RailPoint>& runs);
 
-/// The vehicle run of real train `i` at `speed`: its cars on the beam without Δζ, the deck
-/// probes (acceleration with Probe::cutoff_Hz = the check's cut-off, deflection) and each car
-/// body's vertical acceleration; to the last wheel's leaving plus after_exit.
+/// interaction_model = "multibody": the vehicle run of real train `i` at `speed`: its cars on the
+/// beam without Δζ, the deck probes (acceleration with Probe::cutoff_Hz = the check's cut-off,
+/// deflection) and each car body's vertical acceleration; to the last wheel's leaving plus after_exit.
 [[nodiscard]] VehicleSimulationSpec rail_interaction_simulation(const RailSetup& s, std::size_t i, double speed);
 /// The moving-force run of real train `i`'s static axle loads at `speed` on `beam` (exact method).
 [[nodiscard]] SimulationSpec rail_interaction_forces_simulation(const RailSetup& s, const BeamModel& beam, std::size_t i,
@@ -147,8 +151,8 @@ struct RailInteractionBases {
   std::unique_ptr<ExactModalBasis> without_dzeta, with_dzeta;
 };
 [[nodiscard]] RailInteractionBases rail_interaction_bases(const RailSetup& s);
-/// Real train `i` at `speed`: the vehicle run and the two moving-force runs; an exception
-/// becomes status "error" with its message.
+/// Real train `i` at `speed`: the interaction run (modal or multibody) and the two moving-force
+/// runs; an exception becomes status "error" with its message.
 [[nodiscard]] RailInteractionPoint run_rail_interaction_point(const RailSetup& s, const RailInteractionBases& bases,
                                                               std::size_t i, double speed,
                                                               const std::atomic<bool>* stop = nullptr);

@@ -8,6 +8,8 @@
 
 #include "vbi/loads/train.hpp"
 #include "vbi/rail/damping.hpp"
+#include "vbi/enum_names.hpp"
+#include "vbi/vehicle/builders.hpp"
 #include "vbi/vehicle/vehicle_spec.hpp"
 
 namespace vbi {
@@ -24,7 +26,19 @@ struct RailInteractionTrain {
   std::string source_file;  ///< the train file, resolved against the case file's folder
   std::string key;          ///< "rail.interaction_trains" (CaseInput::key)
   std::vector<VehicleSpec> cars;  ///< front to rear, one vehicle per car
+  /// The same cars as the builder's parameters, their wheels (law, contact damping, traction)
+  /// and gravity: what the modal interaction model makes its linear cars of.
+  std::vector<RailcarParameters> railcars;
+  WheelSpec wheel;
+  double gravity_m_per_s2 = 9.80665;
 };
+
+/// How the real trains cross: the cars' linear model on the modal beam (fast: milliseconds a
+/// run), or the multibody cars on the FE beam as `vbi run` integrates them (seconds a run).
+enum class RailInteractionModel { Modal, Multibody };
+/// The case-file names ([rail] interaction_model).
+inline constexpr EnumNames<RailInteractionModel, 2> rail_interaction_model_names{
+    {{RailInteractionModel::Modal, "modal"}, {RailInteractionModel::Multibody, "multibody"}}};
 
 struct RailCheckSpec {
   /// default: HSLM-A1 … A10 (and HSLM-B when hslm_b is given); HSLM-B alone for a single
@@ -50,6 +64,7 @@ struct RailCheckSpec {
   /// speed beside the trains above, with the same trains as moving axle forces (with and
   /// without Δζ) for comparison; results in interaction.csv and summary.json's "interaction".
   std::vector<RailInteractionTrain> interaction_trains;
+  RailInteractionModel interaction_model = RailInteractionModel::Modal;
 };
 
 }  // namespace vbi
