@@ -723,9 +723,6 @@ std::vector<Probe> read_probes(std::vector<TableReader> tables, const CaseSpec& 
     }
     if (t.has("cutoff")) {
       if (p.quantity != ProbeQuantity::Acceleration) t.fail("cutoff", "only for quantity = \"acceleration\"");
-      if (spec.integrator.method != IntegrationMethod::Exact) {
-        t.fail("cutoff", "drops modes, so it needs the modal solution of integrator.method = \"exact\"");
-      }
       p.cutoff_Hz = t.quantity("cutoff", dim::frequency, Range::positive());
     }
     t.finish();

@@ -156,16 +156,19 @@ void GeneralizedAlphaStepper::call_rhs(double t, const Vector& y, Vector& ydot) 
   system_.rhs(t, y, ydot);
 }
 
-void GeneralizedAlphaStepper::restart(double t, const Vector& y) {
+void GeneralizedAlphaStepper::restart(double t, const Vector& y, Discontinuity kind) {
   t_ = t;
   y_ = y;
   call_rhs(t_, y_, f0_);
   fresh_ = true;
   history_ready_ = false;  // y''_0 needs t_stop (the difference quotient must not pass it)
   pending_restart_ = false;
-  h_ = 0.0;
-  matrix_ready_ = false;  // f may have changed at the discontinuity
-  rate_ = 1.0;
+  small_first_step_ = kind == Discontinuity::Jump || h_ <= 0.0;
+  if (kind == Discontinuity::Jump) {
+    h_ = 0.0;
+    matrix_ready_ = false;  // f may have changed at the discontinuity
+    rate_ = 1.0;
+  }
   dense_t0_ = dense_t1_ = t_;
   dense_y0_ = y_;
   dense_y1_ = y_;
@@ -187,13 +190,13 @@ void GeneralizedAlphaStepper::restart(double t, const Vector& y) {
   event_time_ = std::numeric_limits<double>::quiet_NaN();
 }
 
-void GeneralizedAlphaStepper::reinit(double t, const Vector& y) {
+void GeneralizedAlphaStepper::reinit(double t, const Vector& y, Discontinuity kind) {
   if (y.size() != n_) {
     fail("GeneralizedAlphaStepper::reinit", kIllegalInput, 0.0,
          "state has " + std::to_string(y.size()) + " entries, system has " + std::to_string(n_));
   }
   ++stats_.restarts;
-  restart(t, y);
+  restart(t, y, kind);
 }
 
 // y''_0 ≈ (f(t + δ, y + δ f0) − f0) / δ, exact for linear f; δ moves y by about one tolerance unit
@@ -263,7 +266,8 @@ void GeneralizedAlphaStepper::setup_newton(double t, const Vector& y_lin, const 
   ++stats_.linear_setups;
   matrix_ready_ = false;  // until done: an exception from f or the system leaves no half-built matrix
   if (use_system_solver_) {
-    system_.prepare_newton(t, y_lin, gamma);
+    system_.prepare_newton(t, y_lin, gamma, new_jacobian ? NewtonSetup::Rebuild : NewtonSetup::Refactor);
+    if (new_jacobian) steps_since_jacobian_ = 0;
   } else {
     if (new_jacobian) {
       // Forward differences, increment as CVODE's dense DQ Jacobian: sqrt(eps) of |y_j| or of 1/w_j.
@@ -284,7 +288,8 @@ void GeneralizedAlphaStepper::setup_newton(double t, const Vector& y_lin, const 
   }
   prepared_gamma_ = gamma;
   matrix_ready_ = true;
-  matrix_current_ = use_system_solver_ || new_jacobian;
+  // A system's refactored matrix keeps its old Jacobian when that varies with y.
+  matrix_current_ = new_jacobian || (use_system_solver_ && !system_.newton_matrix_varies());
   steps_since_setup_ = 0;
   rate_ = 1.0;
 }
@@ -306,12 +311,12 @@ GeneralizedAlphaStepper::Outcome GeneralizedAlphaStepper::attempt(double h, doub
   const double node = t_ + c * h;  // where ẏ_n sits for this h
   const double tau_new = node + h;  // where ẏ_{n+1} will sit
 
-  // A new Jacobian at a restart, on request (retry after a Newton failure) and every 50 steps;
-  // a new factorisation also when g drifted by more than 30 % or, for a system whose matrix
-  // varies, every 20 steps.
-  const bool new_jacobian = force_setup || !matrix_ready_ ||
-                            (!use_system_solver_ && steps_since_jacobian_ >= kJacobianRefresh);
+  // A new Jacobian at a restart after a jump, on request (retry after a Newton failure) and every
+  // 50 steps; a new factorisation also when g drifted by more than 30 % or, for a system whose
+  // matrix varies, every 20 steps (NewtonSetup::Refactor: the system may keep its Jacobian).
   const bool varying = use_system_solver_ && system_.newton_matrix_varies();
+  const bool new_jacobian = force_setup || !matrix_ready_ ||
+                            ((!use_system_solver_ || varying) && steps_since_jacobian_ >= kJacobianRefresh);
   const bool setup_now = new_jacobian || std::abs(g / prepared_gamma_ - 1.0) > kGammaDrift ||
                          (varying && steps_since_setup_ >= kVaryingRefresh);
   matrix_current_ = false;
@@ -440,7 +445,7 @@ AdvanceResult GeneralizedAlphaStepper::advance(double t_out, double t_stop, bool
     int error_failures = 0;
     int newton_failures = 0;
     bool force_setup = false;
-    const bool was_fresh = fresh_;
+    const bool was_fresh = fresh_ && small_first_step_;
     const double h_floor = 100.0 * kRoundoff * std::max({std::abs(t_), std::abs(target), 1e-300});
     for (;;) {
       // Land exactly on the target; split a remainder under two steps in halves (no slivers).

@@ -200,7 +200,7 @@ struct Integrator::Impl {
       N_Vector ycur = nullptr;
       CVodeGetCurrentTime(mem.get(), &tcur);
       CVodeGetCurrentState(mem.get(), &ycur);
-      system.prepare_newton(tcur, view(ycur), gamma);
+      system.prepare_newton(tcur, view(ycur), gamma, NewtonSetup::Rebuild);  // CVODE: every setup anew
       prepared_gamma = gamma;
       return 0;
     } catch (...) {
@@ -375,10 +375,10 @@ AdvanceResult Integrator::advance(double t_out, double t_stop, bool single_step)
   return AdvanceResult::ReachedOutput;
 }
 
-void Integrator::reinit(double t, const Vector& y) {
+void Integrator::reinit(double t, const Vector& y, Discontinuity kind) {
   Impl& s = *impl_;
   if (s.alpha) {
-    s.alpha->reinit(t, y);
+    s.alpha->reinit(t, y, kind);
     return;
   }
   IntegratorStats done = s.current_stats();

@@ -18,6 +18,7 @@ struct BeamDynamics::ProbeFunctional {
   Eigen::VectorXd on_displacement;  // generalized (n)
   int derivative = 0;               // 0: c·d, 1: c·ḋ, 2: c·d̈
   Eigen::VectorXd active_shape;     // residual flexibility (K⁻¹ − Φ Ω⁻² Φᵀ) N_p, or empty
+  int modes_counted = 0;            // acceleration with a cut-off: the vertical modes it counts
 };
 
 namespace {
@@ -95,6 +96,8 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
       const double w = modes.basis.omega_rad_per_s[static_cast<std::size_t>(keep[static_cast<std::size_t>(j)])];
       omega2_(j) = w * w;
       modal_f_Hz_.push_back(w / (2 * pi));
+      modal_vertical_.push_back(modes.kind[static_cast<std::size_t>(keep[static_cast<std::size_t>(j)])] ==
+                                BeamModeKind::Vertical);
     }
     modal_damping_ = phi_.transpose() * (beam.damping() * phi_);
   } else {
@@ -125,6 +128,7 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
     f->derivative = derivative;
     const Eigen::VectorXd n = active_shape_row(beam, p.x_m, row);
     f->on_displacement = reduction_.enabled ? Eigen::VectorXd(phi_.transpose() * n) : n;
+    if (p.quantity == ProbeQuantity::Acceleration && p.cutoff_Hz > 0.0) filter_to_cutoff(*f, n, p.cutoff_Hz);
     if (correct && derivative == 0) {
       // Residual flexibility of the truncated modes seen by this probe.
       Eigen::VectorXd r = stiffness_solver.solve(n);
@@ -134,6 +138,47 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
     probes_.push_back(std::move(f));
   }
   compute_scales(load_scale_N);
+}
+
+// EN 1991-2's deck acceleration counts the vertical modes up to a cut-off (mode_cutoff.hpp's
+// inclusive rule). Modal beam: the kept modes above it drop out of the functional. Nodal beam:
+// the functional becomes nᵀ Φ_c Φ_cᵀ M over the vertical modes Φ_c within the cut-off
+// (M-orthonormal), so that it reads the modal part of v̇ = M⁻¹(P − Cv − Kd) that they carry.
+void BeamDynamics::filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz) const {
+  f.modes_counted = 0;
+  if (reduction_.enabled) {
+    for (int j = 0; j < n_; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      if (modal_vertical_[k] && mode_within_cutoff(modal_f_Hz_[k], cutoff_Hz)) {
+        ++f.modes_counted;
+      } else {
+        f.on_displacement(j) = 0.0;
+      }
+    }
+    return;
+  }
+  ModeOptions options;
+  options.count = std::min(beam_.active_dof_count(), 16);
+  BeamModes modes;
+  for (;;) {
+    modes = compute_beam_modes(beam_, options);
+    const auto fs = modes.frequencies_Hz();
+    if ((!fs.empty() && !mode_within_cutoff(fs.back(), cutoff_Hz)) || options.count >= beam_.active_dof_count()) break;
+    options.count = std::min(beam_.active_dof_count(), 2 * options.count);
+  }
+  const auto fs = modes.frequencies_Hz();
+  Eigen::VectorXd weights = Eigen::VectorXd::Zero(n.size());
+  for (std::size_t i = 0; i < fs.size(); ++i) {
+    if (modes.kind[i] != BeamModeKind::Vertical || !mode_within_cutoff(fs[i], cutoff_Hz)) continue;
+    const auto phi = modes.basis.shapes.col(static_cast<Eigen::Index>(i));
+    weights += phi * phi.dot(n);
+    ++f.modes_counted;
+  }
+  f.on_displacement = beam_.mass() * weights;
+}
+
+int BeamDynamics::probe_modes_counted(std::size_t index) const {
+  return has_probe(index) ? probes_[index]->modes_counted : 0;
 }
 
 void BeamDynamics::compute_scales(double load_scale_N) {

@@ -192,8 +192,8 @@ void CoupledRunImpl::advance() {
   if (step_errors_.allFinite()) error_energy_ += step_errors_.cwiseAbs2();
   sample_history(t_now);
   refine_extremes(t_now);
-  const bool restart = restart_after(result, t_now);
-  if (restart && t_now < t_end_) integrator_.reinit(t_now, y_next_);
+  const std::optional<Discontinuity> restart = restart_after(result, t_now);
+  if (restart && t_now < t_end_) integrator_.reinit(t_now, y_next_, *restart);
   t_prev_ = t_now;
   y_prev_ = y_next_;
   report_progress(t_now);
@@ -251,17 +251,18 @@ void CoupledRunImpl::refine_extremes(double t_now) {
   track(t_now, y_now, rate_now_);
 }
 
-bool CoupledRunImpl::restart_after(AdvanceResult result, double t_now) {
+std::optional<Discontinuity> CoupledRunImpl::restart_after(AdvanceResult result, double t_now) {
   y_next_ = integrator_.state();
-  bool restart = false;
+  std::optional<Discontinuity> restart;
   if (result == AdvanceResult::Event) {
-    system_.on_event(t_now, y_next_, integrator_.events_found(), summary_);
-    restart = true;
+    const std::vector<int> found = integrator_.events_found();
+    restart = system_.event_discontinuity(found);
+    system_.on_event(t_now, y_next_, found, summary_);
     chatter_.record(t_now, integrator_.stats().last_step);
   } else if (result == AdvanceResult::ReachedStop && t_now < t_end_) {
-    restart = true;
+    restart = Discontinuity::Jump;
   }
-  restart |= system_.after_step(t_now, y_next_, summary_);
+  if (system_.after_step(t_now, y_next_, summary_)) restart = Discontinuity::Jump;
   return restart;
 }
 
@@ -283,6 +284,10 @@ RunSummary CoupledRunImpl::finish() {
     p.quantity = infos_[i].quantity;
     p.unit = infos_[i].unit;
     trackers_[i].summarize(p, statics_[i]);
+    if (p.probe.cutoff_Hz > 0.0) {
+      p.cutoff_Hz = p.probe.cutoff_Hz;
+      p.modes_counted = infos_[i].modes_counted;
+    }
     summary_.probes.push_back(p);
   }
   summary_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

@@ -69,7 +69,8 @@ class CoupledRunImpl {
   void sample_history(double t_now);
   void refine_extremes(double t_now);
   // The restart protocol after the step; returns whether the integrator must re-initialise.
-  bool restart_after(AdvanceResult result, double t_now);
+  /// After a step: the restart it needs (events, stops, a repacked state), if any.
+  std::optional<Discontinuity> restart_after(AdvanceResult result, double t_now);
   void report_progress(double t_now);
 
   CoupledSystem& system_;

@@ -35,7 +35,8 @@ MovingLoadSystem::MovingLoadSystem(const SimulationSpec& spec)
       road_(&beam_, length_, spec_.road_profile),
       n_(beam_.n()),
       scratch_(std::make_unique<BeamDynamics::Shape>()) {
-  for (const Probe& p : spec_.probes) {
+  for (std::size_t index = 0; index < spec_.probes.size(); ++index) {
+    const Probe& p = spec_.probes[index];
     if (p.quantity == ProbeQuantity::ContactForce || p.quantity == ProbeQuantity::MassDisplacement) {
       throw std::invalid_argument(fmt::format("probe '{}': {} needs a moving mass", p.name, to_string(p.quantity)));
     }
@@ -48,6 +49,7 @@ MovingLoadSystem::MovingLoadSystem(const SimulationSpec& spec)
     info.unit = unit_of(p.quantity);
     info.needs_second_derivative = p.quantity == ProbeQuantity::Acceleration;
     info.deflection = p.quantity == ProbeQuantity::Deflection;
+    info.modes_counted = beam_.probe_modes_counted(index);
     infos_.push_back(info);
   }
   scales_ = beam_.scales();
@@ -93,7 +95,7 @@ bool MovingLoadSystem::snapshot(double t, const Vector& y, Snapshot& out) const 
   return true;
 }
 
-void MovingLoadSystem::prepare_newton(double, const ConstVectorRef&, double gamma) { beam_newton_.prepare(gamma); }
+void MovingLoadSystem::prepare_newton(double, const ConstVectorRef&, double gamma, NewtonSetup) { beam_newton_.prepare(gamma); }
 
 void MovingLoadSystem::solve_newton(VectorRef b) { beam_newton_.solve(b.head(n_), b.segment(n_, n_)); }
 

@@ -22,7 +22,8 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
   check_spec(spec_);
   total_weight_N_ = total_weight(spec_);
   if (!spec_.rigid_bridge) {
-    beam_ = std::make_unique<BeamDynamics>(spec_.beam, spec_.reduction, beam_probe_list(spec_.probes), total_weight_N_);
+    beam_ = std::make_unique<BeamDynamics>(spec_.beam, spec_.reduction, beam_probe_list(spec_.probes),
+                                           bridge_load_scale(spec_, spec_.beam.length_m()));
     n_ = beam_->n();
     nodes_ = spec_.beam.node_x();
   }
@@ -106,7 +107,8 @@ void VehicleBridgeModel::set_tolerance_scales() {
 }
 
 void VehicleBridgeModel::set_probe_infos() {
-  for (const VehicleProbe& p : spec_.probes) {
+  for (std::size_t index = 0; index < spec_.probes.size(); ++index) {
+    const VehicleProbe& p = spec_.probes[index];
     ProbeInfo info;
     info.probe = p.beam;
     switch (p.kind) {
@@ -115,6 +117,7 @@ void VehicleBridgeModel::set_probe_infos() {
         info.unit = vbi::unit_of(p.beam.quantity);
         info.needs_second_derivative = p.beam.quantity == ProbeQuantity::Acceleration;
         info.deflection = p.beam.quantity == ProbeQuantity::Deflection;
+        if (beam_) info.modes_counted = beam_->probe_modes_counted(index);
         break;
       case VehicleProbeKind::Body:
         info.quantity = vbi::to_string(p.body.quantity);

@@ -264,7 +264,30 @@ void VehicleBridgeSystem::events(double t, const ConstVectorRef& y, VectorRef g)
   }
 }
 
+Discontinuity VehicleBridgeSystem::event_discontinuity(const std::vector<int>& found) const {
+  if (!beam_ || !rigid_wheels_.empty()) return Discontinuity::Jump;
+  const auto last_node = static_cast<int>(nodes_.size()) - 1;
+  bool kink = false;
+  for (const auto& v : vehicles_) {
+    for (std::size_t i = 0; i < v->wheels.size(); ++i) {
+      const std::size_t e = 3 * (v->first_wheel + i);
+      if (found.at(e) != 0) return Discontinuity::Jump;  // the contact opened or closed
+      const int b = v->bracket[i];
+      for (const auto& [side, node] : {std::pair{1, b - 1}, std::pair{2, b}}) {
+        if (found.at(e + static_cast<std::size_t>(side)) == 0) continue;
+        if (node <= 0 || node >= last_node) return Discontinuity::Jump;  // onto or off the beam
+        kink = true;
+      }
+    }
+  }
+  for (std::size_t e = 3 * wheel_count_; e < found.size(); ++e) {
+    if (found[e] != 0) return Discontinuity::Jump;  // a wheel starts or stops sliding
+  }
+  return kink ? Discontinuity::Kink : Discontinuity::Jump;
+}
+
 void VehicleBridgeSystem::on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) {
+  if (event_discontinuity(found) == Discontinuity::Jump) newton_->jacobians_valid = false;
   ensure_contacts(t, y);
   std::size_t e = 0;
   for (const auto& v : vehicles_) {
@@ -323,6 +346,7 @@ bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
     ++summary.repartitions;
     changed = true;
   }
+  if (changed) newton_->jacobians_valid = false;
   invalidate_cache();
   return changed;
 }
@@ -344,6 +368,7 @@ bool VehicleBridgeSystem::recover(double t, Vector& y, RunSummary& summary) {
   } catch (const std::exception&) {
     changed = false;
   }
+  newton_->jacobians_valid = false;
   invalidate_cache();
   return changed;
 }

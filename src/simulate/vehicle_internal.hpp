@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "vbi/mbd/partitioned_dynamics.hpp"
 #include <fmt/format.h>
@@ -62,11 +63,24 @@ struct VehicleBridgeSystem::Newton {
   double gamma = 0.0;
   Eigen::MatrixXd H;  // n × 2W: x_v response to each contact force component
   Eigen::MatrixXd P;  // 4W × 2W: surface values of that response
-  Eigen::MatrixXd Bs, Ds;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  // One vehicle's blocks (its z rows, its wheels' force rows and surface columns):
+  //   L = I − γ A (factored), E = L⁻¹ Bs, Ds, Cz; G = Ds + γ Cz E.
+  // A, Bs, Cz, Ds are its difference-quotient Jacobian, kept across NewtonSetup::Refactor.
+  struct VehicleBlock {
+    Eigen::Index z0 = 0, nz = 0;  // of x_z
+    Eigen::Index w0 = 0, nw = 0;  // first wheel, wheel count
+    std::vector<bool> on_beam;    // its wheels' when A … Ds were taken
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    Eigen::MatrixXd A, Bs, E, Ds, Cz, G, L;
+  };
+  std::vector<VehicleBlock> blocks;
+  // False after anything that changes the vehicles' Jacobians other than their motion: an event
+  // that is not a node crossing, a repartition, a recovery.
+  bool jacobians_valid = false;
+  Eigen::PartialPivLU<Eigen::MatrixXd> schur;  // of I − G P (2W × 2W)
   std::vector<BeamDynamics::Shape> shapes;
   std::vector<bool> on_beam;
-  Eigen::VectorXd s0, rhs;
+  Eigen::VectorXd s0, rhs, phi, surface, yz;
 };
 
 namespace vehicle_detail {
@@ -161,6 +175,30 @@ inline double total_weight(const VehicleSimulationSpec& spec) {
   double w = 0.0;
   for (const VehicleSpec& v : spec.vehicles) w += vehicle_load(v.model);
   return w > 0.0 ? w : 1.0;
+}
+
+/// The most weight that can stand on a beam of length L at once (N): each vehicle's load shared
+/// equally by its wheels at their x at t = 0, summed over the heaviest window of length L. It
+/// sets the beam's tolerance scale (the static deflection under the moving weight): a train
+/// longer than the bridge never has all its weight on it, and its total weight would make the
+/// scale, and with it atol, too large by the train's length over the span.
+inline double bridge_load_scale(const VehicleSimulationSpec& spec, double length_m) {
+  std::vector<std::pair<double, double>> axles;  // x, load
+  for (const VehicleSpec& v : spec.vehicles) {
+    const double share = vehicle_load(v.model) / static_cast<double>(std::max<std::size_t>(v.wheels.size(), 1));
+    for (const WheelSpec& w : v.wheels) {
+      axles.emplace_back(v.initial.q[mbd::coordinate_index(w.body, mbd::Coordinate::X)], share);
+    }
+  }
+  std::sort(axles.begin(), axles.end());
+  double best = 0.0, window = 0.0;
+  std::size_t first = 0;
+  for (const auto& [x, load] : axles) {
+    window += load;
+    while (axles[first].first < x - length_m) window -= axles[first++].second;
+    best = std::max(best, window);
+  }
+  return best > 0.0 ? best : total_weight(spec);
 }
 
 }  // namespace vehicle_detail

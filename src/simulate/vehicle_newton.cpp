@@ -3,6 +3,9 @@
 
 #include "vehicle_internal.hpp"
 
+#include <algorithm>
+#include <cstddef>
+
 #include <Eigen/LU>
 
 namespace vbi {
@@ -94,35 +97,53 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
 }
 
 
-void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, double gamma) {
+// The coupled Newton system in the contact-force changes φ (2W) and the vehicle states x_z (Z):
+//  [ I − Ds P     −Cz     ] [φ  ]   [ Ds s0          ]
+//  [ −γ Bs P     I − γ A  ] [x_z] = [ b_z + γ Bs s0  ]
+// A, Bs, Cz and Ds are block diagonal by vehicle (vehicles touch only through the beam, in P).
+// Each vehicle's x_z is eliminated with its own L = I − γA:
+//   x_z = L⁻¹ (r_z + γ Bs P φ),   (I − G P) φ = Ds s0 + Cz L⁻¹ r_z,   G = Ds + γ Cz L⁻¹ Bs,
+// so the only coupled factorisation is the 2W × 2W Schur matrix I − G P (a train of 8 cars:
+// 64 × 64 instead of the whole 2W + Z ≈ 300).
+void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, double gamma, NewtonSetup setup) {
   Newton& nw = *newton_;
+  const bool rebuild = setup == NewtonSetup::Rebuild || !nw.jacobians_valid || nw.blocks.size() != vehicles_.size();
   nw.gamma = gamma;
   if (beam_) newton_->beam->prepare(gamma);
   Vector& ydot = work_rates_[2];
   ydot.resize(size_);
   evaluate(t, y, &ydot);
   const auto W = static_cast<Eigen::Index>(wheel_count_);
-  const Eigen::Index Z = size_ - 2 * n_;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(Z, Z), Cz = Eigen::MatrixXd::Zero(2 * W, Z);
-  nw.Bs.setZero(Z, 4 * W);
-  nw.Ds.setZero(2 * W, 4 * W);
   // The beam's shape functions at the contact points of this evaluation.
   nw.shapes = shapes_;
   nw.on_beam.assign(wheel_count_, false);
   for (const auto& vp : vehicles_) {
     for (std::size_t i = 0; i < vp->wheels.size(); ++i) nw.on_beam[vp->first_wheel + i] = beam_ && vp->contact[i].on_beam;
   }
-  Eigen::MatrixXd a, bs, cz, ds;
-  for (const auto& vp : vehicles_) {
-    Vehicle& v = *vp;
-    const Eigen::Index zo = v.offset - 2 * n_, nz = 2 * v.ni;
-    const auto wo = static_cast<Eigen::Index>(v.first_wheel), nwv = static_cast<Eigen::Index>(v.wheels.size());
-    vehicle_jacobian(v, t, y.segment(v.offset, nz), ydot.segment(v.offset, nz), a, bs, cz, ds);
-    A.block(zo, zo, nz, nz) = a;
-    nw.Bs.block(zo, 4 * wo, nz, 4 * nwv) = bs;
-    Cz.block(2 * wo, zo, 2 * nwv, nz) = cz;
-    nw.Ds.block(2 * wo, 4 * wo, 2 * nwv, 4 * nwv) = ds;
+  nw.blocks.resize(vehicles_.size());
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    Vehicle& v = *vehicles_[k];
+    Newton::VehicleBlock& blk = nw.blocks[k];
+    const Eigen::Index nz = 2 * v.ni;
+    const auto wheels = static_cast<Eigen::Index>(v.wheels.size());
+    const auto on_beam = nw.on_beam.begin() + static_cast<std::ptrdiff_t>(v.first_wheel);
+    const bool same_contacts = std::equal(blk.on_beam.begin(), blk.on_beam.end(), on_beam, on_beam + wheels) &&
+                               static_cast<Eigen::Index>(blk.on_beam.size()) == wheels;
+    if (rebuild || blk.nz != nz || blk.A.rows() != nz || !same_contacts) {
+      blk.z0 = v.offset - 2 * n_;
+      blk.nz = nz;
+      blk.w0 = static_cast<Eigen::Index>(v.first_wheel);
+      blk.nw = wheels;
+      blk.on_beam.assign(on_beam, on_beam + wheels);
+      vehicle_jacobian(v, t, y.segment(v.offset, nz), ydot.segment(v.offset, nz), blk.A, blk.Bs, blk.Cz, blk.Ds);
+    }
+    blk.L = -gamma * blk.A;
+    blk.L.diagonal().array() += 1.0;
+    blk.lu.compute(blk.L);
+    blk.E = blk.lu.solve(blk.Bs);
+    blk.G = blk.Ds + gamma * (blk.Cz * blk.E);
   }
+  nw.jacobians_valid = true;
   // Beam response to each contact force component and its surface values.
   nw.H.setZero(n_, 2 * W);
   nw.P.setZero(4 * W, 2 * W);
@@ -151,22 +172,20 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
       }
     }
   }
-  //  [ I − Ds P     −Cz     ] [φ  ]   [ Ds s0          ]
-  //  [ −γ Bs P     I − γ A  ] [x_z] = [ b_z + γ Bs s0  ]
-  Eigen::MatrixXd m(2 * W + Z, 2 * W + Z);
-  m.topLeftCorner(2 * W, 2 * W) = Eigen::MatrixXd::Identity(2 * W, 2 * W) - nw.Ds * nw.P;
-  m.topRightCorner(2 * W, Z) = -Cz;
-  m.bottomLeftCorner(Z, 2 * W) = -gamma * nw.Bs * nw.P;
-  m.bottomRightCorner(Z, Z) = Eigen::MatrixXd::Identity(Z, Z) - gamma * A;
-  nw.lu.compute(m);
+  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(2 * W, 2 * W);
+  for (const Newton::VehicleBlock& blk : nw.blocks) {
+    m.middleRows(2 * blk.w0, 2 * blk.nw).noalias() -= blk.G * nw.P.middleRows(4 * blk.w0, 4 * blk.nw);
+  }
+  nw.schur.compute(m);
   nw.s0.resize(4 * W);
-  nw.rhs.resize(2 * W + Z);
+  nw.rhs.resize(2 * W);
+  nw.surface.resize(4 * W);
+  nw.yz.resize(size_ - 2 * n_);
 }
 
 void VehicleBridgeSystem::solve_newton(VectorRef b) {
   Newton& nw = *newton_;
   const auto W = static_cast<Eigen::Index>(wheel_count_);
-  const Eigen::Index Z = size_ - 2 * n_;
   nw.s0.setZero();
   if (beam_) {
     newton_->beam->solve(b.head(n_), b.segment(n_, n_));
@@ -182,15 +201,30 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
       nw.s0(r + 3) = s.u_of(xv);
     }
   }
-  nw.rhs.head(2 * W) = nw.Ds * nw.s0;
-  nw.rhs.tail(Z) = b.tail(Z) + nw.gamma * (nw.Bs * nw.s0);
-  const Eigen::VectorXd u = nw.lu.solve(nw.rhs);
+  // y_z = L⁻¹ (b_z + γ Bs s0) = L⁻¹ b_z + γ E s0; the Schur right-hand side Ds s0 + Cz y_z.
+  auto bz = b.tail(size_ - 2 * n_);
+  for (const Newton::VehicleBlock& blk : nw.blocks) {
+    const auto s0 = nw.s0.segment(4 * blk.w0, 4 * blk.nw);
+    auto yz = nw.yz.segment(blk.z0, blk.nz);
+    yz = blk.lu.solve(bz.segment(blk.z0, blk.nz));
+    yz.noalias() += nw.gamma * (blk.E * s0);
+    auto r = nw.rhs.segment(2 * blk.w0, 2 * blk.nw);
+    r.noalias() = blk.Ds * s0;
+    r.noalias() += blk.Cz * yz;
+  }
+  nw.phi = nw.schur.solve(nw.rhs);
+  // x_z = y_z + γ E (P φ).
+  nw.surface.noalias() = nw.P * nw.phi;
+  for (const Newton::VehicleBlock& blk : nw.blocks) {
+    auto xz = bz.segment(blk.z0, blk.nz);
+    xz = nw.yz.segment(blk.z0, blk.nz);
+    xz.noalias() += nw.gamma * (blk.E * nw.surface.segment(4 * blk.w0, 4 * blk.nw));
+  }
   if (beam_ && W > 0) {
-    const Eigen::VectorXd dv = nw.H * u.head(2 * W);
+    const Eigen::VectorXd dv = nw.H * nw.phi;
     b.segment(n_, n_) += dv;
     b.head(n_) += nw.gamma * dv;
   }
-  b.tail(Z) = u.tail(Z);
 }
 
 }  // namespace vbi

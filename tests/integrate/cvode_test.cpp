@@ -28,7 +28,7 @@ class Oscillator final : public OdeSystem {
     jac.insert(1, 0) = -omega_ * omega_;
   }
   [[nodiscard]] bool has_newton_solver() const override { return true; }
-  void prepare_newton(double, const ConstVectorRef&, double gamma) override { gamma_ = gamma; }
+  void prepare_newton(double, const ConstVectorRef&, double gamma, NewtonSetup) override { gamma_ = gamma; }
   // (I - gamma J) x = b with J = [0 1; -w^2 0]: x1 - g x2 = b1, g w^2 x1 + x2 = b2.
   void solve_newton(VectorRef b) override {
     const double det = 1.0 + gamma_ * gamma_ * omega_ * omega_;

@@ -181,7 +181,7 @@ class TwoMassSystem final : public OdeSystem {
     ydot[2] += force_ * std::sin(3.0 * t);
   }
   [[nodiscard]] bool has_newton_solver() const override { return own_solver_; }
-  void prepare_newton(double, const ConstVectorRef&, double gamma) override {
+  void prepare_newton(double, const ConstVectorRef&, double gamma, NewtonSetup) override {
     ++prepares;
     lu_.compute(Eigen::MatrixXd::Identity(4, 4) - gamma * jac_);
   }

@@ -25,8 +25,9 @@ RunSummary run_case(const std::string& file, const std::vector<std::string>& ove
 
 const std::vector<std::string> tight_bdf{"integrator.method=\"bdf\"", "integrator.rtol=1e-8", "integrator.atol=1e-8"};
 
-// Measured: the three mid-span impact factors 3.0e-5, 9.6e-5 and 7.4e-4 relative from the
-// reference (alpha, rtol 1e-3: 1,984 steps; BDF 1e-8: 50,755).
+// Measured: the three mid-span impact factors 4e-7, 6.5e-5 and 5.0e-4 relative from the
+// reference (alpha, rtol 1e-3: 2,138 steps, with soft restarts at the node crossings and the
+// vehicle Jacobian kept across them; BDF 1e-8: 50,757).
 TEST(ShippedAlpha, ThreeSpanVehicleImpactFactorsMatchTightBdf) {
   const RunSummary shipped = run_case("bridge_3span_vehicle.toml", {});
   const RunSummary ref = run_case("bridge_3span_vehicle.toml", tight_bdf);
@@ -47,8 +48,10 @@ TEST(ShippedAlpha, ThreeSpanVehicleImpactFactorsMatchTightBdf) {
   EXPECT_EQ(compared, 3);
 }
 
-// Measured: the stop 0.38 ms after the reference's (alpha, rtol 1e-4: 8,710 steps; BDF 1e-8:
-// 87,932).
+// Measured: the stop 0.73 ms after the reference's (alpha, rtol 1e-4: 8,588 steps; BDF 1e-8:
+// 87,939). It moves by a few tenths of a millisecond with the Newton matrix's history (0.38 ms
+// when every node crossing rebuilt the vehicle Jacobian): the locked wheel's stop is a root of
+// the rolling speed, whose slope at the stop is small.
 TEST(ShippedAlpha, ThreeSpanBrakingStopsAtTheTimeOfTightBdf) {
   const RunSummary shipped = run_case("bridge_3span_braking.toml", {});
   const RunSummary ref = run_case("bridge_3span_braking.toml", tight_bdf);

@@ -80,8 +80,11 @@ class GeneralizedAlphaStepper {
   /// Restart at (t, y) after a discontinuity: the derivative history is dropped and y'
   /// re-evaluated from f; the Newton matrix is rebuilt. Event functions that are zero at t
   /// (or, at the time of the last event, within that root's uncertainty) are judged by
-  /// looking a tenth of the first step ahead, as CVODE does for exact zeros.
-  void reinit(double t, const Vector& y);
+  /// looking a tenth of the first step ahead, as CVODE does for exact zeros. At a kink (f
+  /// continuous, its derivative not) the step size and the Newton matrix are kept: the matrix
+  /// approximates the Jacobian on both sides, and the next step starts where the last one would
+  /// have gone.
+  void reinit(double t, const Vector& y, Discontinuity kind = Discontinuity::Jump);
 
   [[nodiscard]] double time() const { return t_; }
   [[nodiscard]] const Vector& state() const { return y_; }
@@ -100,7 +103,7 @@ class GeneralizedAlphaStepper {
  private:
   enum class Outcome { Accepted, NewtonFailed, ErrorFailed };
 
-  void restart(double t, const Vector& y);
+  void restart(double t, const Vector& y, Discontinuity kind = Discontinuity::Jump);
   void start_history(double t_out, double t_stop);
   [[nodiscard]] double initial_step(double t_out, double t_stop) const;
   void resolve_zero_events(double h, double t_stop);
@@ -124,6 +127,7 @@ class GeneralizedAlphaStepper {
   Vector y_;
   double h_ = 0.0;          // step to try next (0: estimate)
   bool fresh_ = true;       // no derivative history since the last (re)start
+  bool small_first_step_ = true;  // the first step after the restart is initial_step()'s, not the last h
   bool history_ready_ = false;
   bool pending_restart_ = false;
 

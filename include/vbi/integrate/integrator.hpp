@@ -88,6 +88,13 @@ class IntegrationError : public std::runtime_error {
 
 enum class AdvanceResult { ReachedOutput, Event, ReachedStop };
 
+/// What a restart follows. Jump: f itself jumps (a contact opens, a wheel locks, the state is
+/// repacked). Kink: f is continuous there and only its derivative is not (a contact point
+/// crossing a beam node: the element's shape functions are C¹ across it, their curvature is
+/// not). Every method drops its derivative history at both; a one-step method keeps its step
+/// size and Newton matrix at a kink, which the multistep methods cannot (CVODE restarts).
+enum class Discontinuity { Jump, Kink };
+
 class Integrator {
  public:
   /// The system must outlive the integrator.
@@ -101,7 +108,7 @@ class Integrator {
   AdvanceResult advance(double t_out, double t_stop, bool single_step = false);
 
   /// Restart the multistep history at (t, y): needed after any discontinuity in f.
-  void reinit(double t, const Vector& y);
+  void reinit(double t, const Vector& y, Discontinuity kind = Discontinuity::Jump);
 
   [[nodiscard]] double time() const;
   [[nodiscard]] const Vector& state() const;

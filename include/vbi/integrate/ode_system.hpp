@@ -9,6 +9,13 @@
 
 namespace vbi {
 
+/// Why the integrator asks for a Newton matrix (OdeSystem::prepare_newton). Rebuild: at a start
+/// or restart, after a Newton convergence failure, and periodically: the system's Jacobian is
+/// re-evaluated at (t, y). Refactor: γ has drifted, or the periodic refresh of a varying matrix
+/// within the Jacobian's life: a system may keep its Jacobian blocks and redo only what depends
+/// on γ and on where its loads act.
+enum class NewtonSetup { Refactor, Rebuild };
+
 using Vector = Eigen::VectorXd;
 using VectorRef = Eigen::Ref<Eigen::VectorXd>;
 using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
@@ -47,7 +54,7 @@ class OdeSystem {
   /// Newton convergence failure, the refresh rule CVODE applies to its own matrices (it never
   /// calls the setup of a matrix-embedded solver itself).
   [[nodiscard]] virtual bool newton_matrix_varies() const { return false; }
-  virtual void prepare_newton(double /*t*/, const ConstVectorRef& /*y*/, double /*gamma*/) {}
+  virtual void prepare_newton(double /*t*/, const ConstVectorRef& /*y*/, double /*gamma*/, NewtonSetup /*setup*/) {}
   virtual void solve_newton(VectorRef /*b*/) {}
 };
 

@@ -125,10 +125,14 @@ class BeamDynamics {
                                 double& rate) const;
   /// True when the probe's value needs the static correction (a modal beam with it enabled).
   [[nodiscard]] bool probe_corrected(std::size_t index) const;
+  /// An acceleration probe with a cut-off (Probe::cutoff_Hz): the vertical modes it counts
+  /// (mode_cutoff.hpp's rule; of a modal beam, among the kept modes). 0 for other probes.
+  [[nodiscard]] int probe_modes_counted(std::size_t index) const;
 
  private:
   struct ProbeFunctional;
   void compute_scales(double load_scale_N);
+  void filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz) const;
   /// N_w(x)·a (or ∂N_w/∂x·a, or N_u(x)·a) for a vector a on the active FE DOFs.
   [[nodiscard]] double active_dot(double x, int row, const Eigen::VectorXd& active) const;
 
@@ -180,6 +184,7 @@ class BeamDynamics {
   Eigen::VectorXd omega2_;         // ω²
   Eigen::MatrixXd modal_damping_;  // Φᵀ C Φ
   std::vector<double> modal_f_Hz_;
+  std::vector<bool> modal_vertical_;  // per kept mode: a vertical (bending) mode
   std::vector<std::unique_ptr<ProbeFunctional>> probes_;
   Vector scales_;
   double wmax_ = 0.0;

@@ -28,6 +28,7 @@ struct ProbeInfo {
   std::string unit;      ///< history column suffix: "m", "m_per_s", "N", ...
   bool needs_second_derivative = false;  ///< its rate reads ÿ (acceleration probes)
   bool deflection = false;               ///< a beam deflection: gets a DAF column and impact factors
+  int modes_counted = 0;                 ///< an acceleration with a cut-off: the modes it counts
 };
 
 class CoupledSystem : public OdeSystem {
@@ -57,6 +58,11 @@ class CoupledSystem : public OdeSystem {
   /// what happened in `summary`. The run loop restarts the integrator afterwards from y,
   /// which the system may change (e.g. a new partition after a contact change).
   virtual void on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) = 0;
+  /// What the events in `found` do to f (integrator.hpp): Kink when f stays continuous there
+  /// and on_event will not change y (then a one-step method keeps its step and Newton matrix).
+  [[nodiscard]] virtual Discontinuity event_discontinuity(const std::vector<int>& /*found*/) const {
+    return Discontinuity::Jump;
+  }
   /// After every accepted step. True when y was changed (a new layout: re-partition) and the
   /// integrator must restart from it.
   virtual bool after_step(double /*t*/, Vector& /*y*/, RunSummary& /*summary*/) { return false; }

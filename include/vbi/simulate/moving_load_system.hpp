@@ -34,7 +34,7 @@ class MovingLoadSystem final : public CoupledSystem {
   [[nodiscard]] int event_count() const override { return 0; }
   void events(double, const ConstVectorRef&, VectorRef) override {}
   [[nodiscard]] bool has_newton_solver() const override { return true; }
-  void prepare_newton(double t, const ConstVectorRef& y, double gamma) override;
+  void prepare_newton(double t, const ConstVectorRef& y, double gamma, NewtonSetup setup) override;
   void solve_newton(VectorRef b) override;
 
   // CoupledSystem

@@ -39,8 +39,8 @@ struct Probe {
   std::string name;
   ProbeQuantity quantity = ProbeQuantity::Deflection;
   double x_m = 0.0;  ///< for beam quantities
-  /// Acceleration probes of the exact method: count only the modes up to this frequency
-  /// (EN 1991-2's rule for deck acceleration); 0 counts every mode.
+  /// Acceleration probes: count only the vertical modes up to this frequency (EN 1991-2's rule
+  /// for deck acceleration; every method, beam_dynamics.hpp); 0 counts every mode.
   double cutoff_Hz = 0.0;
 };
 

@@ -81,7 +81,10 @@ class VehicleBridgeSystem final : public CoupledSystem {
   void events(double t, const ConstVectorRef& y, VectorRef g) override;
   [[nodiscard]] bool has_newton_solver() const override { return true; }
   [[nodiscard]] bool newton_matrix_varies() const override { return true; }
-  void prepare_newton(double t, const ConstVectorRef& y, double gamma) override;
+  /// Refactor keeps each vehicle's difference-quotient Jacobian blocks (until an event that is
+  /// not a node crossing, a repartition or a recovery) and redoes the γ-dependent factors and the
+  /// beam's coupling at the contact points of (t, y).
+  void prepare_newton(double t, const ConstVectorRef& y, double gamma, NewtonSetup setup) override;
   void solve_newton(VectorRef b) override;
 
   // CoupledSystem
@@ -98,6 +101,10 @@ class VehicleBridgeSystem final : public CoupledSystem {
   [[nodiscard]] bool reports_validity() const override { return !rigid_wheels_.empty(); }
   [[nodiscard]] std::vector<double> break_times(double) const override { return {}; }
   void on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) override;
+  /// Kink when every event found is a contact point crossing an interior beam node (compliant
+  /// wheels only): the shape functions are C¹ there. Entry, exit, contact and traction events
+  /// are jumps.
+  [[nodiscard]] Discontinuity event_discontinuity(const std::vector<int>& found) const override;
   bool after_step(double t, Vector& y, RunSummary& summary) override;
   bool recover(double t, Vector& y, RunSummary& summary) override;
   [[nodiscard]] std::pair<double, double> crossing_window(double t_end_s) const override;
