@@ -408,13 +408,11 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
                      s.speeds_m_per_s.size(), model.modes_kept(), model.mode_frequencies_Hz().back(),
                      model.highest_wheel_hop_Hz(), 100 * zeta, 1e3 * model.time_step_s(), s.cutoff_Hz);
   } else {
-    // TODO(cut-off in vehicle runs, on main): the acceleration probes carry Probe::cutoff_Hz, which
-    // vehicle runs do not honour yet; until then the deck acceleration counts every mode.
     m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
-                     "bodies, bogies and wheelsets on their suspensions, Hertz wheels rolling on the deck) on the FE deck "
-                     "with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; the deck acceleration counts "
-                     "every mode of the FE deck (vehicle runs do not yet filter it to the cut-off of {:.2f} Hz). The same "
-                     "train's static axle loads then cross as moving forces (the exact method of the HSLM runs) with ζ",
+                     "bodies, bogies and wheelsets on their suspensions, their wheels on their contact law rolling on "
+                     "the deck) on the FE deck with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; "
+                     "the deck acceleration counts the modes up to the cut-off of {:.2f} Hz. The same train's static "
+                     "axle loads then cross as moving forces (the exact method of the HSLM runs) with ζ",
                      s.speeds_m_per_s.size(), 100 * zeta, s.cutoff_Hz);
   }
   m += s.beam_with_dzeta ? fmt::format(" and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).\n\n",

@@ -2,6 +2,7 @@
 // against vbi run of the same train and speed, the resonance speeds, and bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -317,6 +318,40 @@ TEST(RailCli, InterruptedCheckResumesToTheSameEnvelope) {
   ASSERT_EQ(changed.exit_code, 0) << changed.output;
   EXPECT_NE(changed.output.find("0 of 12 runs reused"), std::string::npos) << changed.output;
   EXPECT_NE(read(dir / "envelope.csv"), envelope);
+}
+
+// The shipped case with a real train (cases/rail_ss_20m_interaction.toml: the ICE 3 as its cars)
+// on a few speeds: interaction.csv, summary.json's interaction and the report's section, and an
+// interrupted check resumes to the same files, reusing the real train's records too.
+TEST(RailCli, ShippedInteractionCaseWritesTheRealTrainsColumnsAndResumes) {
+  const fs::path dir = fresh("vbi_rail_", "interaction");
+  const std::string args = "rail --no-plot " + case_path("rail_ss_20m_interaction.toml") + " -o " + dir.string() +
+                           " --set 'rail.trains=[\"HSLM-A1\"]' --set 'rail.speeds=\"58.4 m/s:87.6 m/s:3\"'";
+  const Result first = run_vbi(args);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("ice3 as vehicles x 3 speeds"), std::string::npos) << first.output;
+  std::vector<std::string> header;
+  const auto rows = csv_rows(dir / "interaction.csv", &header);
+  ASSERT_EQ(header.size(), 9u);  // speed + 8 columns of one real train
+  EXPECT_EQ(header[1], "ice3_acc_m_per_s2");
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& row : rows) {
+    for (double v : row) EXPECT_TRUE(std::isfinite(v) && v > 0.0);  // every run finished, every peak > 0
+    EXPECT_LE(row[7], row[5]);  // Δζ: no more acceleration than ζ alone
+  }
+  const Json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary.at("interaction").at("ice3").at("cars"), 8);
+  EXPECT_EQ(summary.at("interaction").at("ice3").at("model"), "modal");
+  EXPECT_EQ(summary.at("interaction_runs"), 3);
+  EXPECT_NE(read(dir / "report.md").find("## Real trains: the interaction model"), std::string::npos);
+  // Interrupted: the last record (the real train's third speed, point 3 + 2) and the summary gone.
+  const std::string csv = read(dir / "interaction.csv");
+  fs::remove(dir / "summary.json");
+  fs::remove(dir / "runs" / "000005.run");
+  const Result resumed = run_vbi(args + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("5 of 6 runs reused"), std::string::npos) << resumed.output;
+  EXPECT_EQ(read(dir / "interaction.csv"), csv);
 }
 
 // A real train from a CSV file: two axles 3 m apart equal two [[load.forces]] 3 m apart.

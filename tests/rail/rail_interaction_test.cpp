@@ -1,7 +1,8 @@
-// The interaction model of vbi rail (rail.interaction_trains, docs/rail.md): real trains as
-// multibody vehicles on the check's deck beside the same train's static axle loads as moving
-// forces. Short trains (one and two ICE 3 cars, written here) on the 20 m deck of
-// cases/rail_ss_20m.toml, two speeds at most, so that the whole file runs in a few seconds.
+// The interaction model of vbi rail (rail.interaction_trains, docs/rail.md): real trains crossing
+// the check's deck as their cars (the modal model by default, the multibody vehicles with
+// interaction_model = "multibody") beside the same train's static axle loads as moving forces.
+// Short trains (one and two ICE 3 cars, written here) on the 20 m deck of cases/rail_ss_20m.toml,
+// a few speeds, so that the whole file runs in a few seconds.
 
 #include <gtest/gtest.h>
 
@@ -12,11 +13,13 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "vbi/case/case_error.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/rail_check.hpp"
+#include "vbi/simulate/exact_moving_load.hpp"
 #include "vbi/simulate/run.hpp"
 
 namespace vbi {
@@ -109,10 +112,16 @@ TEST_F(RailInteraction, RealTrainAtCrawlingSpeedDeflectsTheDeckLikeItsStaticAxle
   const RailInteractionPoint& p = runs.interaction_points[0][0];
   ASSERT_EQ(p.status, "ok") << p.message;
   // At 5 m/s the speed parameter v / (2 f1 L) is 0.018: the deck responds quasi-statically, so the
-  // vehicles (their masses lag the deck by less than that) and the moving forces of their static
-  // loads deflect it alike. 1 % covers the vehicle run's rtol = 1e-3 and the suspension's small
-  // dynamic load (the car bounces at ~1 Hz as it rolls onto the deflecting deck).
+  // car (its masses lag the deck by less than that) and the moving forces of its static loads
+  // deflect it alike. 1 % covers the suspension's small dynamic load (the car bounces at ~1 Hz as
+  // it rolls onto the deflecting deck) and the modal model's step (measured 3e-4).
   EXPECT_NEAR(p.defl, p.forces_defl, 0.01 * p.forces_defl);
+  // Below the cut-off the deck's acceleration at crawl is the quasi-static one of the loads' passage
+  // and the small vibration their arrival starts; the car's inertia changes it by its own few
+  // per cent: 25 % (measured below).
+  EXPECT_NEAR(p.acc, p.forces_acc, 0.25 * p.forces_acc);
+  RecordProperty("acceleration_ratio", fmt::format("{:.4f}", p.acc / p.forces_acc));
+  RecordProperty("deflection_ratio", fmt::format("{:.6f}", p.defl / p.forces_defl));
   // And the moving forces' peak is the static extreme of the same loads (influence line), within
   // the quasi-static amplification of ~2 v / (2 f1 L) = 4 %.
   // (static_extreme_deflection is signed, down −; the peaks are magnitudes.)
@@ -125,17 +134,75 @@ TEST_F(RailInteraction, RealTrainAtCrawlingSpeedDeflectsTheDeckLikeItsStaticAxle
   EXPECT_EQ(p.body_car, 1);
 }
 
-// Holds once vehicle runs honour Probe::cutoff_Hz (BeamDynamics, on main later): at crawl the deck
-// acceleration below the EN cut-off is the quasi-static one of the axle loads, as the moving
-// forces give it; without the cut-off the Hertz wheels' high modes (hundreds of Hz) dominate.
-TEST_F(RailInteraction, DISABLED_RealTrainAtCrawlingSpeedAcceleratesTheDeckBelowTheCutOffLikeItsAxleLoads) {
-  const RailSetup s = setup_rail(load(rail_case("5 m/s:5 m/s:1", "[\"trains/icecar.toml\"]")));
+TEST_F(RailInteraction, TheModalModelAgreesWithTheMultibodyVehicleRuns) {
+  // The same two cars at the deck's third and second resonances v = f₁ D / i (f₁ = 7.07 Hz, D =
+  // 24.775 m: 58.4 and 87.6 m/s), where the interaction is strongest, and at 110 m/s: once as
+  // the modal model (the cars' 10-DOF linear model, linearised Hertz contact, the deck's lowest 5
+  // modes, Newmark) and once as the multibody vehicles on the FE deck (nonlinear Hertz wheels,
+  // generalised-α at rtol = atol = 1e-3), both with the EN cut-off on the deck acceleration.
+  const std::string speeds = "58.4 m/s:110 m/s:3";  // 58.4, 84.2, 110
+  const RailSetup modal = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]")));
+  const RailSetup multibody =
+      setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_model = \"multibody\"\n")));
+  ASSERT_TRUE(modal.interaction[0].modal);
+  ASSERT_FALSE(multibody.interaction[0].modal);
+  // The static axle loads: the lever rule of the linear cars and the multibody start's Newton
+  // solve (to 1e-12) are the same statics: 1e-9 of a wheel load.
+  const auto& a = modal.interaction[0].axle_loads.axles;
+  const auto& b = multibody.interaction[0].axle_loads.axles;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    EXPECT_NEAR(a[j].force_N, b[j].force_N, 1e-9 * b[j].force_N) << j;
+    EXPECT_NEAR(a[j].behind_first_m, b[j].behind_first_m, 1e-9) << j;
+  }
+  const RailCheckRuns x = run_rail_check(modal, 1), y = run_rail_check(multibody, 2);
+  double worst_defl = 0.0, worst_acc = 0.0, worst_body = 0.0;
+  for (std::size_t j = 0; j < modal.speeds_m_per_s.size(); ++j) {
+    const RailInteractionPoint& p = x.interaction_points[0][j];
+    const RailInteractionPoint& q = y.interaction_points[0][j];
+    ASSERT_EQ(p.status, "ok") << p.message;
+    ASSERT_EQ(q.status, "ok") << q.message;
+    // What separates them: the linearised contact (the wheel forces vary by ±10 %, where the
+    // Hertz law's curvature is 4e-3 of the variation), the deck's modes above 176 Hz, and the
+    // two integrators' errors (the multibody's rtol = 1e-3 on the deck's scale). Deflection and
+    // car bodies 1 %, the deck acceleration below the cut-off 3 % (measured below).
+    EXPECT_NEAR(p.defl, q.defl, 0.01 * q.defl) << modal.speeds_m_per_s[j];
+    EXPECT_NEAR(p.body_acc, q.body_acc, 0.01 * q.body_acc) << modal.speeds_m_per_s[j];
+    EXPECT_NEAR(p.acc, q.acc, 0.03 * q.acc) << modal.speeds_m_per_s[j];
+    EXPECT_EQ(p.forces_acc, q.forces_acc);  // the same exact runs of the same axle loads
+    worst_defl = std::max(worst_defl, std::abs(p.defl / q.defl - 1));
+    worst_acc = std::max(worst_acc, std::abs(p.acc / q.acc - 1));
+    worst_body = std::max(worst_body, std::abs(p.body_acc / q.body_acc - 1));
+  }
+  RecordProperty("deflection_difference", fmt::format("{:.2e}", worst_defl));
+  RecordProperty("acceleration_difference", fmt::format("{:.2e}", worst_acc));
+  RecordProperty("body_acceleration_difference", fmt::format("{:.2e}", worst_body));
+}
+
+TEST_F(RailInteraction, MovingForceColumnsAreTheHslmRunsOfTheSameAxleLoads) {
+  // The moving-force side is the check's own machinery: the real train's static axle loads run as
+  // an HSLM train does (run_rail_point on the check's beam and basis) give the same numbers, on
+  // the beam without Δζ and, from a check with interaction_damping = true, on the one with it.
+  const std::string speeds = "58.4 m/s:87.6 m/s:2";
+  const RailSetup s = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]")));
+  const RailSetup with = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_damping = true\n")));
   const RailCheckRuns runs = run_rail_check(s, 1);
-  const RailInteractionPoint& p = runs.interaction_points[0][0];
-  ASSERT_EQ(p.status, "ok") << p.message;
-  // The vehicles add what their masses' inertia does to the loads (a few % at 5 m/s) and the
-  // wheels rolling onto the deck's end: 25 % bounds that, where the unfiltered value is many times it.
-  EXPECT_NEAR(p.acc, p.forces_acc, 0.25 * p.forces_acc);
+  const Train& loads = s.interaction[0].axle_loads;
+  const ExactModalBasis basis(rail_point_simulation(s, loads, s.speeds_m_per_s[0]));
+  const ExactModalBasis basis_with(rail_point_simulation(with, loads, s.speeds_m_per_s[0]));
+  for (std::size_t j = 0; j < s.speeds_m_per_s.size(); ++j) {
+    const double v = s.speeds_m_per_s[j];
+    const RailInteractionPoint& p = runs.interaction_points[0][j];
+    const RailPoint hslm = run_rail_point(s, basis, loads, v), hslm_with = run_rail_point(with, basis_with, loads, v);
+    ASSERT_EQ(hslm.status, "ok");
+    // The same exact method on the same beam, loads and window: equal to rounding (1e-12).
+    EXPECT_NEAR(p.forces_acc, hslm.acc, 1e-12 * hslm.acc) << v;
+    EXPECT_NEAR(p.forces_defl, hslm.defl, 1e-12 * hslm.defl) << v;
+    EXPECT_NEAR(p.dzeta_acc, hslm_with.acc, 1e-12 * hslm_with.acc) << v;
+    EXPECT_NEAR(p.dzeta_defl, hslm_with.defl, 1e-12 * hslm_with.defl) << v;
+    // Δζ (0.30 % on 1 % for L = 20 m) damps the resonant response: less acceleration.
+    EXPECT_LT(p.dzeta_acc, p.forces_acc) << v;
+  }
 }
 
 TEST_F(RailInteraction, SummaryAndInteractionCsvHoldTheMaximaOverTheSpeeds) {
@@ -186,7 +253,7 @@ TEST_F(RailInteraction, SummaryAndInteractionCsvHoldTheMaximaOverTheSpeeds) {
   EXPECT_EQ(j["body_acc_car"], "car" + std::to_string(static_cast<int>(rows[best_body][4])));
   EXPECT_EQ(j["runs_not_ok"], 0);
   EXPECT_EQ(j["verdict"], j["max_acc_m_per_s2"].get<double>() <= 3.5 ? "pass" : "fail");
-  // Δζ of Fig. 6.15 for L = 20 m (0.16 %) on top of ζ = 1 %: more damping, so a smaller or equal
+  // Δζ of Fig. 6.15 for L = 20 m (0.30 %) on top of ζ = 1 %: more damping, so a smaller or equal
   // moving-force acceleration at each speed.
   EXPECT_GT(j["moving_forces_dzeta"]["delta_zeta"].get<double>(), 0.0);
   for (const auto& row : rows) EXPECT_LE(row[7], row[5] * (1 + 1e-9));
@@ -241,6 +308,36 @@ TEST_F(RailInteraction, BadInteractionTrainsNameTheKeyAndTheFile) {
   EXPECT_NE(e.find("rail.interaction_trains"), std::string::npos) << e;
   e = error("[]");
   EXPECT_NE(e.find("rail.interaction_trains"), std::string::npos) << e;
+  // Rigid wheels: not for the modal model (its contact is the law linearised), named with the file.
+  write("trains/rigid.toml", std::string("[[vehicles]]\nname = \"rigid\"\ntype = \"railcar\"\nspeed = \"1 m/s\"\n"
+                                         "radius = \"0.46 m\"\ncontact = \"rigid\"\n") + ice3_car);
+  e = error("[\"trains/rigid.toml\"]");
+  EXPECT_NE(e.find("rail.interaction_trains"), std::string::npos) << e;
+  EXPECT_NE(e.find("rigid.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("interaction_model = \"multibody\""), std::string::npos) << e;
+  // A braked train does not cross at a constant speed.
+  write("trains/braked.toml", std::string("[[vehicles]]\nname = \"braked\"\ntype = \"railcar\"\nspeed = \"1 m/s\"\n"
+                                          "radius = \"0.46 m\"\nbraking = \"locked\"\nfriction = 0.2\n") + ice3_car);
+  e = error("[\"trains/braked.toml\"]");
+  EXPECT_NE(e.find("rail.interaction_trains"), std::string::npos) << e;
+  EXPECT_NE(e.find("braked.toml"), std::string::npos) << e;
+  // The model without trains, and a model that does not exist.
+  const auto model_error = [&](const std::string& extra) -> std::string {
+    std::string text = rail_case("60 m/s:60 m/s:1", "[\"trains/icecar.toml\"]");
+    text = text.substr(0, text.find("interaction_trains")) + extra;
+    try {
+      (void)load(text);
+    } catch (const CaseError& x) {
+      return x.what();
+    }
+    return "";
+  };
+  e = model_error("interaction_model = \"multibody\"\n");
+  EXPECT_NE(e.find("rail.interaction_model"), std::string::npos) << e;
+  EXPECT_NE(e.find("give interaction_trains too"), std::string::npos) << e;
+  e = model_error("interaction_trains = [\"trains/icecar.toml\"]\ninteraction_model = \"fem\"\n");
+  EXPECT_NE(e.find("rail.interaction_model"), std::string::npos) << e;
+  EXPECT_NE(e.find("modal"), std::string::npos) << e;
   // Two trains of the same name.
   e = error("[\"trains/icecar.toml\", \"trains/icecar.toml\"]");
   EXPECT_NE(e.find("another interaction train is named \"icecar\""), std::string::npos) << e;
