@@ -114,12 +114,12 @@ TEST_F(RailInteraction, RealTrainAtCrawlingSpeedDeflectsTheDeckLikeItsStaticAxle
   // At 5 m/s the speed parameter v / (2 f1 L) is 0.018: the deck responds quasi-statically, so the
   // car (its masses lag the deck by less than that) and the moving forces of its static loads
   // deflect it alike. 1 % covers the suspension's small dynamic load (the car bounces at ~1 Hz as
-  // it rolls onto the deflecting deck) and the modal model's step (measured 3e-4).
+  // it rolls onto the deflecting deck) and the modal model's step (measured 2.4e-4).
   EXPECT_NEAR(p.defl, p.forces_defl, 0.01 * p.forces_defl);
-  // Below the cut-off the deck's acceleration at crawl is the quasi-static one of the loads' passage
-  // and the small vibration their arrival starts; the car's inertia changes it by its own few
-  // per cent: 25 % (measured below).
-  EXPECT_NEAR(p.acc, p.forces_acc, 0.25 * p.forces_acc);
+  // Below the cut-off the deck's acceleration at crawl is that of the loads' passage and the small
+  // vibration their arrival starts; the car's masses riding the deck change it by about their
+  // share of the moving mass, here a few per mille: 2 % (measured 2.7e-3).
+  EXPECT_NEAR(p.acc, p.forces_acc, 0.02 * p.forces_acc);
   RecordProperty("acceleration_ratio", fmt::format("{:.4f}", p.acc / p.forces_acc));
   RecordProperty("deflection_ratio", fmt::format("{:.6f}", p.defl / p.forces_defl));
   // And the moving forces' peak is the static extreme of the same loads (influence line), within
@@ -139,11 +139,13 @@ TEST_F(RailInteraction, TheModalModelAgreesWithTheMultibodyVehicleRuns) {
   // 24.775 m: 58.4 and 87.6 m/s), where the interaction is strongest, and at 110 m/s: once as
   // the modal model (the cars' 10-DOF linear model, linearised Hertz contact, the deck's lowest 5
   // modes, Newmark) and once as the multibody vehicles on the FE deck (nonlinear Hertz wheels,
-  // generalised-α at rtol = atol = 1e-3), both with the EN cut-off on the deck acceleration.
+  // generalised-α), both with the EN cut-off on the deck acceleration. The multibody runs at
+  // rtol = atol = 1e-5 here, not the check's 1e-3: at 1e-3 its own deck acceleration is within
+  // 2 % (it moves by that to 1e-6), at 1e-5 within 0.5 %.
   const std::string speeds = "58.4 m/s:110 m/s:3";  // 58.4, 84.2, 110
   const RailSetup modal = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]")));
-  const RailSetup multibody =
-      setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_model = \"multibody\"\n")));
+  RailSetup multibody = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_model = \"multibody\"\n")));
+  multibody.vehicle_integrator.rtol = multibody.vehicle_integrator.atol = 1e-5;
   ASSERT_TRUE(modal.interaction[0].modal);
   ASSERT_FALSE(multibody.interaction[0].modal);
   // The static axle loads: the lever rule of the linear cars and the multibody start's Newton
@@ -164,12 +166,15 @@ TEST_F(RailInteraction, TheModalModelAgreesWithTheMultibodyVehicleRuns) {
     ASSERT_EQ(q.status, "ok") << q.message;
     // What separates them: the linearised contact (the wheel forces vary by ±10 %, where the
     // Hertz law's curvature is 4e-3 of the variation), the deck's modes above 176 Hz, and the
-    // two integrators' errors (the multibody's rtol = 1e-3 on the deck's scale). Deflection and
-    // car bodies 1 %, the deck acceleration below the cut-off 3 % (measured below).
-    EXPECT_NEAR(p.defl, q.defl, 0.01 * q.defl) << modal.speeds_m_per_s[j];
-    EXPECT_NEAR(p.body_acc, q.body_acc, 0.01 * q.body_acc) << modal.speeds_m_per_s[j];
-    EXPECT_NEAR(p.acc, q.acc, 0.03 * q.acc) << modal.speeds_m_per_s[j];
-    EXPECT_EQ(p.forces_acc, q.forces_acc);  // the same exact runs of the same axle loads
+    // two integrators' errors (the modal step's 0.25 % on the acceleration, the multibody's
+    // 0.5 %). Deflection 2e-4 and car bodies 1e-3 (measured 3.3e-5 and 1.8e-4: both models
+    // integrate those smooth, slow responses far more closely), the deck acceleration below the
+    // cut-off 1.5 % (measured 0.7 %; 0.4 % against the multibody at 1e-6).
+    EXPECT_NEAR(p.defl, q.defl, 2e-4 * q.defl) << modal.speeds_m_per_s[j];
+    EXPECT_NEAR(p.body_acc, q.body_acc, 1e-3 * q.body_acc) << modal.speeds_m_per_s[j];
+    EXPECT_NEAR(p.acc, q.acc, 0.015 * q.acc) << modal.speeds_m_per_s[j];
+    // The same exact runs of axle loads equal to 1e-12 (the lever rule against Newton's statics).
+    EXPECT_NEAR(p.forces_acc, q.forces_acc, 1e-9 * q.forces_acc);
     worst_defl = std::max(worst_defl, std::abs(p.defl / q.defl - 1));
     worst_acc = std::max(worst_acc, std::abs(p.acc / q.acc - 1));
     worst_body = std::max(worst_body, std::abs(p.body_acc / q.body_acc - 1));
