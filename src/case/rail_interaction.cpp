@@ -291,6 +291,18 @@ RailInteractionResult rail_interaction_result(const RailSetup& s, const std::vec
     offer(r.defl, p.defl, v);
     offer(r.body_acc, p.body_acc, v, p.body_car);
   }
+  // The largest reduction where the response is large (half the moving forces' peak or more):
+  // where the ratios mean something.
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const RailInteractionPoint& p = runs[j];
+    if (p.status != "ok" || !std::isfinite(r.forces_acc.speed) || !(p.forces_acc >= 0.5 * r.forces_acc.value)) continue;
+    const double reduction = 1.0 - p.acc / p.forces_acc;
+    if (reduction > best) {
+      best = reduction;
+      r.largest_reduction = {s.speeds_m_per_s[j], p.acc, p.forces_acc, p.dzeta_acc};
+    }
+  }
   return r;
 }
 
@@ -380,6 +392,13 @@ nlohmann::ordered_json rail_interaction_json(const RailSetup& s, const std::vect
     } else {
       j["moving_forces_dzeta"] = nullptr;  // [beam.damping]: no Table 6.6 ζ to add Δζ to
     }
+    const RailInteractionResult::Reduction& red = x.largest_reduction;
+    Json most;
+    most["speed_m_per_s"] = red.speed;
+    most["acc_m_per_s2"] = std::isfinite(red.speed) ? red.acc : nan_value;
+    most["forces_acc_m_per_s2"] = std::isfinite(red.speed) ? red.forces_acc : nan_value;
+    most["forces_dzeta_acc_m_per_s2"] = std::isfinite(red.speed) ? red.dzeta_acc : nan_value;
+    j["largest_reduction"] = most;
     j["runs_not_ok"] = x.failed;
   }
   return all;
@@ -435,25 +454,34 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
     const RailInteractionResult& x = results[t];
     const std::string& name = s.interaction[t].name;
     if (!std::isfinite(x.acc.speed) || !std::isfinite(x.forces_acc.speed)) {
-      m += fmt::format("{}: no finished vehicle run to compare.\n\n", name);
+      m += fmt::format("{}: no finished interaction run to compare.\n\n", name);
       continue;
     }
     const double gain = x.forces_acc.value > 0.0 ? 1 - x.acc.value / x.forces_acc.value : nan_value;
     m += fmt::format("{}: the interaction gives a peak deck acceleration of {:.3f} m/s² ({} the limit of {:.1f} m/s²), "
-                     "{:.0f} % {} than the same axle loads as moving forces ({:.3f} m/s²)",
+                     "{:.1f} % {} than the same axle loads as moving forces ({:.3f} m/s²)",
                      name, x.acc.value, x.acc.value <= limit ? "within" : "beyond", limit, 100 * std::abs(gain),
                      gain >= 0 ? "less" : "more", x.forces_acc.value);
     if (s.beam_with_dzeta && std::isfinite(x.dzeta_acc.speed) && x.forces_acc.value > 0.0) {
       const double assumed = 1 - x.dzeta_acc.value / x.forces_acc.value;
-      m += fmt::format("; Δζ assumed {:.0f} % less ({:.3f} m/s²): it {} what the interaction gave on this deck",
-                       100 * assumed, x.dzeta_acc.value, assumed <= gain ? "stays on the safe side of" : "claims more than");
+      m += fmt::format("; Δζ assumed {:.1f} % less ({:.3f} m/s²), {} the interaction gave", 100 * assumed,
+                       x.dzeta_acc.value, assumed <= gain ? "no more than" : "more than");
+    }
+    const RailInteractionResult::Reduction& red = x.largest_reduction;
+    if (std::isfinite(red.speed) && red.forces_acc > 0.0) {
+      m += fmt::format(". Where it lowers the moving forces' acceleration most (of the speeds where they give half their "
+                       "peak or more), at {:.1f} km/h: {:.3f} against {:.3f} m/s² ({:+.1f} %)",
+                       3.6 * red.speed, red.acc, red.forces_acc, 100 * (red.acc / red.forces_acc - 1));
+      if (s.beam_with_dzeta && std::isfinite(red.dzeta_acc)) {
+        m += fmt::format(", where Δζ gives {:.3f} m/s² ({:+.1f} %)", red.dzeta_acc, 100 * (red.dzeta_acc / red.forces_acc - 1));
+      }
     }
     m += fmt::format(". Car body: {:.3f} m/s² at most (EN 1990 A2.4.4.3, Table A2.9: {}).\n\n",
                      std::isfinite(x.body_acc.speed) ? x.body_acc.value : nan_value,
                      en1990_comfort_level(std::isfinite(x.body_acc.speed) ? x.body_acc.value : nan_value));
-    if (x.failed > 0) m += fmt::format("{}: {} vehicle run(s) did not finish (nan in interaction.csv).\n\n", name, x.failed);
+    if (x.failed > 0) m += fmt::format("{}: {} interaction run(s) did not finish (nan in interaction.csv).\n\n", name, x.failed);
   }
-  m += "File: `interaction.csv` (speed, then per real train the vehicle run's deck acceleration, deflection, car-body "
+  m += "File: `interaction.csv` (speed, then per real train the interaction run's deck acceleration, deflection, car-body "
        "acceleration and its car, and the moving forces' acceleration and deflection without and with Δζ).\n";
   return m;
 }

@@ -112,7 +112,14 @@ struct RailInteractionResult {
     int car = 0;  ///< body acceleration: the car (1-based)
   };
   Peak acc, defl, body_acc, forces_acc, forces_defl, dzeta_acc, dzeta_defl;
-  int failed = 0;  ///< vehicle runs not ok
+  /// Where the interaction lowers the moving forces' deck acceleration most, among the speeds at
+  /// which the moving forces give at least half their peak (a resonance, as a rule): the speed
+  /// (NaN: none) and the three accelerations there.
+  struct Reduction {
+    double speed = std::numeric_limits<double>::quiet_NaN();
+    double acc = 0.0, forces_acc = 0.0, dzeta_acc = std::numeric_limits<double>::quiet_NaN();
+  } largest_reduction;
+  int failed = 0;  ///< interaction runs not ok
 };
 
 /// One train over every speed: its peaks, the speeds they are at, φ'dyn, static values.
