@@ -120,8 +120,11 @@ void setup_rail_interaction(RailSetup& s, int counted) {
   o.method = IntegrationMethod::GeneralizedAlpha;
   o.nonlinear = NonlinearSolverKind::Newton;
   o.linear = LinearSolverKind::SystemProvided;
-  o.rtol = 1e-3;
-  o.atol = 1e-3;
+  // 1e-5, not the train files' 1e-3: the deck acceleration below the cut-off is a small part of
+  // what the error test sees (the wheels' and the deck's high modes), and at 1e-3 it was off by up
+  // to 10 % for the ICE 3 (4 % at 1e-4, 0.1-4 % at 1e-5, against 1e-6).
+  o.rtol = 1e-5;
+  o.atol = 1e-5;
   for (const RailInteractionTrain& t : r.interaction_trains) {
     RailInteractionSetup train;
     train.name = t.name;
@@ -429,7 +432,7 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
   } else {
     m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
                      "bodies, bogies and wheelsets on their suspensions, their wheels on their contact law rolling on "
-                     "the deck) on the FE deck with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-3; "
+                     "the deck) on the FE deck with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-5; "
                      "the deck acceleration counts the modes up to the cut-off of {:.2f} Hz. The same train's static "
                      "axle loads then cross as moving forces (the exact method of the HSLM runs) with ζ",
                      s.speeds_m_per_s.size(), 100 * zeta, s.cutoff_Hz);

@@ -139,13 +139,13 @@ TEST_F(RailInteraction, TheModalModelAgreesWithTheMultibodyVehicleRuns) {
   // 24.775 m: 58.4 and 87.6 m/s), where the interaction is strongest, and at 110 m/s: once as
   // the modal model (the cars' 10-DOF linear model, linearised Hertz contact, the deck's lowest 5
   // modes, Newmark) and once as the multibody vehicles on the FE deck (nonlinear Hertz wheels,
-  // generalised-α), both with the EN cut-off on the deck acceleration. The multibody runs at
-  // rtol = atol = 1e-5 here, not the check's 1e-3: at 1e-3 its own deck acceleration is within
-  // 2 % (it moves by that to 1e-6), at 1e-5 within 0.5 %.
+  // generalised-α at the check's rtol = atol = 1e-5, whose deck acceleration for these two cars
+  // is within 0.5 % of its own at 1e-6), both with the EN cut-off on the deck acceleration.
   const std::string speeds = "58.4 m/s:110 m/s:3";  // 58.4, 84.2, 110
   const RailSetup modal = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]")));
-  RailSetup multibody = setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_model = \"multibody\"\n")));
-  multibody.vehicle_integrator.rtol = multibody.vehicle_integrator.atol = 1e-5;
+  const RailSetup multibody =
+      setup_rail(load(rail_case(speeds, "[\"trains/ice2.toml\"]", "interaction_model = \"multibody\"\n")));
+  ASSERT_EQ(multibody.vehicle_integrator.rtol, 1e-5);
   ASSERT_TRUE(modal.interaction[0].modal);
   ASSERT_FALSE(multibody.interaction[0].modal);
   // The static axle loads: the lever rule of the linear cars and the multibody start's Newton

@@ -73,8 +73,7 @@ struct RailSetup {
   double zeta_without_dzeta = std::numeric_limits<double>::quiet_NaN();  ///< Table 6.6's ζ
   double delta_zeta = std::numeric_limits<double>::quiet_NaN();          ///< Δζ for L
   /// interaction_model = "multibody": the vehicle runs' beam reduction (the case's
-  /// [beam.reduction], not the exact method's) and integrator (generalised-α, rtol = atol = 1e-3,
-  /// the shipped train files').
+  /// [beam.reduction], not the exact method's) and integrator (generalised-α, rtol = atol = 1e-5).
   BeamReduction vehicle_reduction;
   IntegratorOptions vehicle_integrator;
 };
