@@ -23,6 +23,8 @@ namespace vbi {
 namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+// A resonance's speed window (RailInteractionResult::largest_reduction), relative.
+constexpr double resonance_window = 0.05;
 
 std::string csv_num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "nan"; }
 
@@ -294,16 +296,28 @@ RailInteractionResult rail_interaction_result(const RailSetup& s, const std::vec
     offer(r.defl, p.defl, v);
     offer(r.body_acc, p.body_acc, v, p.body_car);
   }
-  // The largest reduction where the response is large (half the moving forces' peak or more):
-  // where the ratios mean something.
+  // The resonances: each local peak of the moving forces' acceleration (half their envelope's peak
+  // or more) against the interaction's and Δζ's peaks within ±5 % of its speed (the cars' mass
+  // lowers the deck's frequencies, so the interaction's resonance comes at a slightly lower
+  // speed: by up to half their mass ratio to the deck, 5 % for the ICE 3's 10 %). The one the
+  // interaction lowers most is kept.
   double best = -std::numeric_limits<double>::infinity();
+  const auto& v = s.speeds_m_per_s;
   for (std::size_t j = 0; j < runs.size(); ++j) {
-    const RailInteractionPoint& p = runs[j];
-    if (p.status != "ok" || !std::isfinite(r.forces_acc.speed) || !(p.forces_acc >= 0.5 * r.forces_acc.value)) continue;
-    const double reduction = 1.0 - p.acc / p.forces_acc;
+    const double f = runs[j].forces_acc;
+    if (!std::isfinite(r.forces_acc.speed) || !(f >= 0.5 * r.forces_acc.value)) continue;
+    if ((j > 0 && runs[j - 1].forces_acc > f) || (j + 1 < runs.size() && runs[j + 1].forces_acc > f)) continue;
+    double acc = -1.0, dzeta = nan_value;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (std::abs(v[i] / v[j] - 1.0) > resonance_window) continue;
+      if (runs[i].status == "ok") acc = std::max(acc, runs[i].acc);
+      if (std::isfinite(runs[i].dzeta_acc)) dzeta = std::isfinite(dzeta) ? std::max(dzeta, runs[i].dzeta_acc) : runs[i].dzeta_acc;
+    }
+    if (acc < 0.0) continue;
+    const double reduction = 1.0 - acc / f;
     if (reduction > best) {
       best = reduction;
-      r.largest_reduction = {s.speeds_m_per_s[j], p.acc, p.forces_acc, p.dzeta_acc};
+      r.largest_reduction = {v[j], acc, f, dzeta};
     }
   }
   return r;
@@ -472,11 +486,11 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
     }
     const RailInteractionResult::Reduction& red = x.largest_reduction;
     if (std::isfinite(red.speed) && red.forces_acc > 0.0) {
-      m += fmt::format(". Where it lowers the moving forces' acceleration most (of the speeds where they give half their "
-                       "peak or more), at {:.1f} km/h: {:.3f} against {:.3f} m/s² ({:+.1f} %)",
-                       3.6 * red.speed, red.acc, red.forces_acc, 100 * (red.acc / red.forces_acc - 1));
+      m += fmt::format(". At the resonance it lowers most, the moving forces' peak of {:.3f} m/s² at {:.1f} km/h, the "
+                       "interaction peaks at {:.3f} m/s² within ±5 % of that speed ({:+.1f} %)",
+                       red.forces_acc, 3.6 * red.speed, red.acc, 100 * (red.acc / red.forces_acc - 1));
       if (s.beam_with_dzeta && std::isfinite(red.dzeta_acc)) {
-        m += fmt::format(", where Δζ gives {:.3f} m/s² ({:+.1f} %)", red.dzeta_acc, 100 * (red.dzeta_acc / red.forces_acc - 1));
+        m += fmt::format(", Δζ at {:.3f} m/s² ({:+.1f} %)", red.dzeta_acc, 100 * (red.dzeta_acc / red.forces_acc - 1));
       }
     }
     m += fmt::format(". Car body: {:.3f} m/s² at most (EN 1990 A2.4.4.3, Table A2.9: {}).\n\n",

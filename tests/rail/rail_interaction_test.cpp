@@ -271,6 +271,29 @@ TEST_F(RailInteraction, SummaryAndInteractionCsvHoldTheMaximaOverTheSpeeds) {
   EXPECT_NE(report.find("Δζ assumed"), std::string::npos);
 }
 
+TEST(RailInteractionResult, TheResonanceComparisonTakesEachPeakWithinFivePerCentOfTheMovingForcesOne) {
+  // Moving forces peak at 100 m/s; the interaction's resonance comes 3 % lower (the cars' mass
+  // lowers the deck's frequency) and is compared peak to peak, not speed by speed; the small
+  // response at 60 m/s (under half the forces' peak) is no resonance, however much it is lowered.
+  RailSetup s;
+  s.speeds_m_per_s = {60, 94, 97, 100, 103, 110};
+  const double forces[] = {0.3, 0.5, 0.9, 1.0, 0.8, 0.4}, interaction[] = {0.1, 0.6, 0.85, 0.7, 0.5, 0.35},
+               dzeta[] = {0.29, 0.48, 0.85, 0.9, 0.75, 0.38};
+  std::vector<RailInteractionPoint> runs(6);
+  for (std::size_t j = 0; j < 6; ++j) {
+    runs[j].status = "ok";
+    runs[j].acc = interaction[j], runs[j].forces_acc = forces[j], runs[j].dzeta_acc = dzeta[j];
+    runs[j].defl = runs[j].forces_defl = runs[j].dzeta_defl = runs[j].body_acc = 1e-3;
+  }
+  const RailInteractionResult r = rail_interaction_result(s, runs);
+  EXPECT_EQ(r.largest_reduction.speed, 100.0);
+  EXPECT_EQ(r.largest_reduction.forces_acc, 1.0);
+  EXPECT_EQ(r.largest_reduction.acc, 0.85);        // at 97 m/s, within 5 % of 100
+  EXPECT_EQ(r.largest_reduction.dzeta_acc, 0.9);   // Δζ's own peak in the window
+  EXPECT_EQ(r.forces_acc.value, 1.0);
+  EXPECT_EQ(r.acc.value, 0.85);
+}
+
 TEST_F(RailInteraction, WithoutInteractionTrainsTheSummaryHasNoInteractionKeys) {
   std::string text = rail_case("60 m/s:60 m/s:1", "[\"trains/icecar.toml\"]");
   text = text.substr(0, text.find("interaction_trains"));

@@ -111,9 +111,9 @@ struct RailInteractionResult {
     int car = 0;  ///< body acceleration: the car (1-based)
   };
   Peak acc, defl, body_acc, forces_acc, forces_defl, dzeta_acc, dzeta_defl;
-  /// Where the interaction lowers the moving forces' deck acceleration most, among the speeds at
-  /// which the moving forces give at least half their peak (a resonance, as a rule): the speed
-  /// (NaN: none) and the three accelerations there.
+  /// The resonance the interaction lowers most: a local peak of the moving forces' deck
+  /// acceleration (half their envelope's peak or more) at `speed` (NaN: none), and the
+  /// interaction's and Δζ's peaks within ±5 % of that speed.
   struct Reduction {
     double speed = std::numeric_limits<double>::quiet_NaN();
     double acc = 0.0, forces_acc = 0.0, dzeta_acc = std::numeric_limits<double>::quiet_NaN();
