@@ -25,6 +25,7 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 constexpr double newmark_beta = 0.25, newmark_gamma = 0.5;
 constexpr int car_dofs = 10;
 constexpr int first_wheelset = 6;  // z = [y_B, θ_B, y_f, θ_f, y_r, θ_r, y_1 .. y_4]
+constexpr std::size_t wheels_per_car = 4;  // Impl::wheels holds them car by car, front to rear
 // 40 steps a period of the highest frequency resolved: the peaks within ~0.5 % of the step → 0
 // limit (measured on the 20 m deck of cases/rail_ss_20m.toml, tests/simulate/modal_train_test.cpp).
 constexpr int steps_per_period = 40;
@@ -391,7 +392,7 @@ ModalTrainResult ModalTrainModel::run(double v, const std::atomic<bool>* stop) c
         // A car none of whose wheels has reached the deck stands at rest in its equilibrium on the
         // approach: its state is exactly 0 and stays so (nothing to compute).
         if (!started[c]) {
-          for (int w = 0; w < 4; ++w) started[c] = started[c] || on_deck[4 * c + static_cast<std::size_t>(w)];
+          for (std::size_t i = wheels_per_car * c; i < wheels_per_car * (c + 1); ++i) started[c] = started[c] || on_deck[i];
           if (!started[c]) continue;
         }
         const CarVector r = m.cars[c].mass.cwiseProduct(a0 * zt.col(k)) + m.cars[c].damping * (a1 * zt.col(k) - vzt.col(k));
@@ -412,8 +413,8 @@ ModalTrainResult ModalTrainModel::run(double v, const std::atomic<bool>* stop) c
         // Through its car: y_j = y*_j + Σ_{j' of the car on the deck} H(j, j') (A_j'ᵀ q + b_j').
         coupled.setZero();
         double known = zstar(w.dof, k);
-        for (std::size_t i = 0; i < m.wheels.size(); ++i) {
-          if (!on_deck[i] || m.wheels[i].car != w.car) continue;
+        for (std::size_t i = wheels_per_car * w.car; i < wheels_per_car * (w.car + 1); ++i) {
+          if (!on_deck[i]) continue;
           const double h = m.cars[w.car].khat_inverse(w.dof, m.wheels[i].dof);
           coupled += h * A[i];
           known += h * b[i];
