@@ -194,6 +194,18 @@ def test_vbi_rail_gives_the_cli_envelope_and_summary(tmp_path):
     assert "`vbi plot DIR`" in check.report_md() and "matplotlib was not found" not in check.report_md()
 
 
+def test_vbi_rail_gives_the_cli_interaction_csv_of_a_real_train(tmp_path):
+    # cases/rail_ss_20m_interaction.toml: the ICE 3 crossing as its cars beside HSLM-A1, 3 speeds.
+    case = str(CASES / "rail_ss_20m_interaction.toml")
+    overrides = ['rail.trains=["HSLM-A1"]', 'rail.speeds="58.4 m/s:87.6 m/s:3"']
+    out = tmp_path / "rail"
+    cli("rail", case, "--set", overrides[0], "--set", overrides[1], "--no-plot", "-q", "-o", str(out))
+    check = vbi.rail(case, overrides, jobs=1)
+    assert check.interaction_csv() == (out / "interaction.csv").read_text()
+    assert check.summary["interaction"]["ice3"]["cars"] == 8
+    assert vbi.rail(RAIL, RAIL_SET).interaction_csv() == ""  # no real train, no table
+
+
 def test_vbi_rail_to_pandas_and_errors():
     pandas = pytest.importorskip("pandas")
     check = vbi.rail(RAIL, RAIL_SET)
