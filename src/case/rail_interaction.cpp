@@ -395,7 +395,7 @@ nlohmann::ordered_json rail_interaction_json(const RailSetup& s, const std::vect
     j["body_acc_car"] = x.body_acc.car > 0 ? train.car_names.at(static_cast<std::size_t>(x.body_acc.car - 1)) : "";
     j["comfort_level"] = en1990_comfort_level(std::isfinite(x.body_acc.speed) ? x.body_acc.value : nan_value);
     Json forces;
-    forces["damping_ratio"] = std::isfinite(s.zeta_without_dzeta) ? s.zeta_without_dzeta : s.damping_ratio;
+    forces["damping_ratio"] = s.zeta_without_dzeta;  // null with [beam.damping] (its own, not one ratio)
     peak_json(x.forces_acc, "max_acc_m_per_s2", "speed_at_max_acc_m_per_s", forces);
     peak_json(x.forces_defl, "max_defl_m", "speed_at_max_defl_m_per_s", forces);
     j["moving_forces"] = forces;
@@ -431,29 +431,31 @@ std::string rail_interaction_report(const RailSetup& s, const std::vector<RailIn
     return std::isfinite(p.speed) ? fmt::format("{:.1f}", 3.6 * p.speed) : std::string("—");
   };
   std::string m = "\n## Real trains: the interaction model\n\n";
-  const double zeta = std::isfinite(s.zeta_without_dzeta) ? s.zeta_without_dzeta : s.damping_ratio;
+  // Table 6.6's ζ without Δζ, or, with [beam.damping], what that gives.
+  const std::string damping = std::isfinite(s.zeta_without_dzeta) ? fmt::format("ζ = {:.3f} % (without Δζ)", 100 * s.zeta_without_dzeta)
+                                                                   : std::string("the damping of [beam.damping]");
   if (r.interaction_model == RailInteractionModel::Modal && !s.interaction.empty() && s.interaction.front().modal) {
     const ModalTrainModel& model = *s.interaction.front().modal;
     m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as its cars: body and bogies "
                      "in bounce and pitch and wheelsets in bounce on their suspensions (the linear model of the "
                      "multibody railcar), each wheelset on its contact linearised at its static load, on the deck's "
-                     "lowest {} vertical modes (up to {:.1f} Hz; the wheel hop is at {:.1f} Hz) with ζ = {:.3f} % "
-                     "(without Δζ), Newmark's average acceleration at a step of {:.3g} ms; the deck acceleration counts "
+                     "lowest {} vertical modes (up to {:.1f} Hz; the wheel hop is at {:.1f} Hz) with {}, "
+                     "Newmark's average acceleration at a step of {:.3g} ms; the deck acceleration counts "
                      "the modes up to the cut-off of {:.2f} Hz. The same train's static axle loads then cross as moving "
-                     "forces (the exact method of the HSLM runs) with ζ",
+                     "forces (the exact method of the HSLM runs)",
                      s.speeds_m_per_s.size(), model.modes_kept(), model.mode_frequencies_Hz().back(),
-                     model.highest_wheel_hop_Hz(), 100 * zeta, 1e3 * model.time_step_s(), s.cutoff_Hz);
+                     model.highest_wheel_hop_Hz(), damping, 1e3 * model.time_step_s(), s.cutoff_Hz);
   } else {
     m += fmt::format("Each real train of `interaction_trains` crosses at the same {} speeds as multibody vehicles (car "
                      "bodies, bogies and wheelsets on their suspensions, their wheels on their contact law rolling on "
-                     "the deck) on the FE deck with ζ = {:.3f} % (without Δζ), generalised-α with rtol = atol = 1e-5; "
+                     "the deck) on the FE deck with {}, generalised-α with rtol = atol = 1e-5; "
                      "the deck acceleration counts the modes up to the cut-off of {:.2f} Hz. The same train's static "
-                     "axle loads then cross as moving forces (the exact method of the HSLM runs) with ζ",
-                     s.speeds_m_per_s.size(), 100 * zeta, s.cutoff_Hz);
+                     "axle loads then cross as moving forces (the exact method of the HSLM runs)",
+                     s.speeds_m_per_s.size(), damping, s.cutoff_Hz);
   }
-  m += s.beam_with_dzeta ? fmt::format(" and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).\n\n",
+  m += s.beam_with_dzeta ? fmt::format(" with ζ and with ζ + Δζ = {:.3f} % (§6.4.6.3.1(3), Δζ = {:.3f} % for L = {:g} m).\n\n",
                                        100 * (s.zeta_without_dzeta + s.delta_zeta), 100 * s.delta_zeta, s.span_for_damping_m)
-                         : std::string(" ([beam.damping] gives the damping: no Δζ to compare).\n\n");
+                         : std::string(" on the same damping ([beam.damping] gives it: no Table 6.6 ζ to add Δζ to).\n\n");
   m += "| train | cars | deck acc, interaction (m/s²) | at (km/h) | moving forces, ζ (m/s²) | moving forces, ζ + Δζ (m/s²) | "
        "deflection, interaction (mm) | moving forces (mm) | car body acc (m/s²) | car | at (km/h) |\n"
        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
