@@ -15,18 +15,45 @@ struct SpringState {
   double rate;       // dl/dt
 };
 
-SpringState spring_state(const SpringDamperActuator& s, const ConstVecRef& q, const ConstVecRef* qd, double t) {
-  const Vec2 d = point_position(q, s.body_i, s.point_i_m) - point_position(q, s.body_j, s.point_j_m);
+// A spring's attachment point on its body: u = A(φ) s' (one rotation, shared by the position,
+// the velocity and the force's moment), zero on the ground.
+struct Attachment {
+  Vec2 u = Vec2::Zero();
+  Vec2 pos = Vec2::Zero();
+  Vec2 vel = Vec2::Zero();
+};
+
+Attachment attachment(const ConstVecRef& q, const ConstVecRef* qd, BodyIndex body, const Vec2& point) {
+  Attachment a;
+  if (body == ground) {
+    a.pos = point;
+    return a;
+  }
+  const Eigen::Index k = coordinate_index(body, Coordinate::X);
+  a.u = rotation(q[k + 2]) * point;
+  a.pos = Vec2(q[k], q[k + 1]) + a.u;
+  if (qd != nullptr) a.vel = Vec2((*qd)[k], (*qd)[k + 1]) + (*qd)[k + 2] * perp(a.u);
+  return a;
+}
+
+void add_force(BodyIndex body, const Attachment& a, const Vec2& force_N, VecRef g) {
+  if (body == ground) return;
+  const Eigen::Index k = coordinate_index(body, Coordinate::X);
+  g[k] += force_N.x();
+  g[k + 1] += force_N.y();
+  g[k + 2] += cross(a.u, force_N);
+}
+
+SpringState spring_state(const SpringDamperActuator& s, const Attachment& i, const Attachment& j, bool with_rate,
+                         double t) {
+  const Vec2 d = i.pos - j.pos;
   const double len = d.norm();
   if (!(len > 1e-12 * (1.0 + s.free_length_m))) {
     throw ModelError(fmt::format("spring-damper '{}': length {} m at t = {} s is zero, its direction is undefined",
                                  s.name, len, t));
   }
   SpringState out{d / len, len, 0.0};
-  if (qd != nullptr) {
-    const Vec2 dd = point_velocity(q, *qd, s.body_i, s.point_i_m) - point_velocity(q, *qd, s.body_j, s.point_j_m);
-    out.rate = out.e.dot(dd);
-  }
+  if (with_rate) out.rate = out.e.dot(i.vel - j.vel);
   return out;
 }
 
@@ -45,11 +72,12 @@ void generalized_force(const Model& model, const ConstVecRef& q, const ConstVecR
   }
   const auto& f = model.forces;
   for (const auto& s : f.springs) {
-    const SpringState st = spring_state(s, q, &qd, t);
+    const Attachment i = attachment(q, &qd, s.body_i, s.point_i_m), j = attachment(q, &qd, s.body_j, s.point_j_m);
+    const SpringState st = spring_state(s, i, j, true, t);
     const double tension = s.stiffness_N_per_m * (st.length - s.free_length_m) + s.damping_N_s_per_m * st.rate +
                            s.actuator_force_N;
-    add_point_force(q, s.body_i, s.point_i_m, -tension * st.e, g);
-    add_point_force(q, s.body_j, s.point_j_m, tension * st.e, g);
+    add_force(s.body_i, i, -tension * st.e, g);
+    add_force(s.body_j, j, tension * st.e, g);
   }
   for (const auto& s : f.rotational_springs) {
     const double theta = angle_of(q, s.body_i) - angle_of(q, s.body_j);
@@ -85,7 +113,8 @@ double potential_energy(const Model& model, const ConstVecRef& q) {
   }
   const auto& f = model.forces;
   for (const auto& s : f.springs) {
-    const SpringState st = spring_state(s, q, nullptr, 0.0);
+    const SpringState st = spring_state(s, attachment(q, nullptr, s.body_i, s.point_i_m),
+                                        attachment(q, nullptr, s.body_j, s.point_j_m), false, 0.0);
     const double stretch = st.length - s.free_length_m;
     v += 0.5 * s.stiffness_N_per_m * stretch * stretch + s.actuator_force_N * st.length;
   }

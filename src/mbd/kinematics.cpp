@@ -19,6 +19,7 @@ struct PointKin {
   Vec2 vel = Vec2::Zero();
   double phi = 0.0;
   double phid = 0.0;
+  Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();  // A(phi)
 };
 
 // What to evaluate; null pointers are skipped. qd is needed only for gamma.
@@ -41,7 +42,8 @@ PointKin point_kin(const Sink& s, BodyIndex body, const Vec2& point) {
   }
   const Eigen::Index k = coordinate_index(body, Coordinate::X);
   p.phi = s.q[k + 2];
-  p.u = rotation(p.phi) * point;
+  p.rotation = rotation(p.phi);
+  p.u = p.rotation * point;
   p.pos = Vec2(s.q[k], s.q[k + 1]) + p.u;
   if (s.qd != nullptr) {
     const ConstVecRef& qd = *s.qd;
@@ -82,7 +84,7 @@ void evaluate(const RevoluteJoint& c, const Sink& s, Eigen::Index row) {
 void evaluate(const TranslationalJoint& c, const Sink& s, Eigen::Index row) {
   const PointKin pi = point_kin(s, c.body_i, c.point_i_m);
   const PointKin pj = point_kin(s, c.body_j, c.point_j_m);
-  const Vec2 e = rotation(pj.phi) * c.axis_j;  // line direction (global)
+  const Vec2 e = pj.rotation * c.axis_j;  // line direction (global)
   const Vec2 n = perp(e);                      // line normal
   const Vec2 d = pi.pos - pj.pos;
   if (s.phi) {

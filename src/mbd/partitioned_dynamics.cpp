@@ -52,41 +52,120 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
   return report;
 }
 
+// B = [I; −D], D = Φ_d⁻¹ Φ_i, c = [0; Φ_d⁻¹ γ]; the reduced mass matrix Bᵀ N B = N_i + Dᵀ N_d D.
+// False when it is not positive definite (the augmented LU then takes over).
+bool PartitionedDynamics::factor_reduced(double t) {
+  Augmented& a = augmented_;
+  const auto& ind = partition_.independent;
+  const auto& dep = partition_.dependent;
+  const auto ni = static_cast<Eigen::Index>(ind.size());
+  const auto m = static_cast<Eigen::Index>(dep.size());
+  const bool current = jacobian_current_ && t == t_last_;
+  const Eigen::MatrixXd& phi_q = current ? work_.jacobian : a.phi_q;
+  a.phi_i.resize(m, ni);
+  for (Eigen::Index j = 0; j < ni; ++j) a.phi_i.col(j) = phi_q.col(ind[static_cast<std::size_t>(j)]);
+  if (current) {
+    a.D = work_.lu.solve(a.phi_i);  // the velocity solve's factor of Φ_d at this (q, t)
+    a.c_d = work_.lu.solve(a.gamma);
+  } else {
+    Eigen::MatrixXd phi_d(m, m);
+    for (Eigen::Index j = 0; j < m; ++j) phi_d.col(j) = phi_q.col(dep[static_cast<std::size_t>(j)]);
+    a.phi_d.compute(phi_d);
+    if (!a.phi_d.isInvertible()) return false;
+    a.D = a.phi_d.solve(a.phi_i);
+    a.c_d = a.phi_d.solve(a.gamma);
+  }
+  a.weighted_D = a.D;  // N_d D
+  for (Eigen::Index k = 0; k < m; ++k) a.weighted_D.row(k) *= a.mass[dep[static_cast<std::size_t>(k)]];
+  a.reduced_mass.noalias() = a.D.transpose() * a.weighted_D;
+  for (Eigen::Index j = 0; j < ni; ++j) a.reduced_mass(j, j) += a.mass[ind[static_cast<std::size_t>(j)]];
+  a.llt.compute(a.reduced_mass);
+  return a.llt.info() == Eigen::Success;
+}
+
 void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& external, VecRef qddi) {
-  // The same equations as mbd::solve_accelerations, with the factorization kept.
   const Eigen::Index n = coordinate_count(model_);
   const Eigen::Index m = constraint_count(model_);
   Augmented& a = augmented_;
+  const auto& ind = partition_.independent;
+  const auto& dep = partition_.dependent;
+  if (a.mass.size() != n) a.mass = mass_diagonal(model_);
   if (!a.valid || a.t != t) {
-    a.kkt.setZero(n + m, n + m);
-    a.rhs.resize(n + m);
-    a.kkt.topLeftCorner(n, n).diagonal() = mass_diagonal(model_);
+    a.reduced = false;
     if (m > 0) {
       // Phi_q of the velocity solve when it was at this configuration and time.
-      const bool current = jacobian_current_ && t == t_last_;
-      if (!current) {
+      if (!(jacobian_current_ && t == t_last_)) {
         a.phi_q.resize(m, n);
         constraint_jacobian(model_, state_.q, t, a.phi_q);
       }
-      const Eigen::MatrixXd& phi_q = current ? work_.jacobian : a.phi_q;
+      a.gamma.resize(m);
+      acceleration_rhs(model_, state_.q, state_.qd, t, a.gamma);
+      a.reduced = static_cast<Eigen::Index>(dep.size()) == m && factor_reduced(t);
+    } else {
+      a.reduced = true;  // N q'' = Q
+    }
+    if (!a.reduced) {
+      const Eigen::MatrixXd& phi_q = jacobian_current_ && t == t_last_ ? work_.jacobian : a.phi_q;
+      a.kkt.setZero(n + m, n + m);
+      a.rhs.resize(n + m);
+      a.kkt.topLeftCorner(n, n).diagonal() = a.mass;
       a.kkt.bottomLeftCorner(m, n) = phi_q;
       a.kkt.topRightCorner(n, m) = phi_q.transpose();
-      acceleration_rhs(model_, state_.q, state_.qd, t, a.rhs.tail(m));
+      a.rhs.tail(m) = a.gamma;
+      a.lu.compute(a.kkt);
     }
-    a.lu.compute(a.kkt);
     a.valid = true;
     a.t = t;
   }
-  generalized_force(model_, state_.q, state_.qd, t, external, a.rhs.head(n));
-  a.x = a.lu.solve(a.rhs);
-  if (!a.x.allFinite()) {
-    throw ModelError(fmt::format("solve_accelerations: augmented matrix [N Phi_q^T; Phi_q 0] is singular at "
-                                 "t = {:.9g} s (redundant constraints?)",
-                                 t));
+  if (!a.reduced) {
+    generalized_force(model_, state_.q, state_.qd, t, external, a.rhs.head(n));
+    a.x = a.lu.solve(a.rhs);
+    if (!a.x.allFinite()) {
+      throw ModelError(fmt::format("solve_accelerations: augmented matrix [N Phi_q^T; Phi_q 0] is singular at "
+                                   "t = {:.9g} s (redundant constraints?)",
+                                   t));
+    }
+    qdd_ = a.x.head(n);
+    lambda_ = a.x.tail(m);
+    gather(qdd_, ind, qddi);
+    return;
   }
-  qdd_ = a.x.head(n);
-  lambda_ = a.x.tail(m);
-  gather(qdd_, partition_.independent, qddi);
+  a.force.resize(n);
+  generalized_force(model_, state_.q, state_.qd, t, external, a.force);
+  if (m == 0) {
+    qdd_ = a.force.cwiseQuotient(a.mass);
+    gather(qdd_, ind, qddi);
+    return;
+  }
+  // Bᵀ (Q − N c) = Q_i − Dᵀ (Q_d − N_d c_d).
+  const auto ni = static_cast<Eigen::Index>(ind.size());
+  a.residual_d.resize(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::Index d = dep[static_cast<std::size_t>(k)];
+    a.residual_d[k] = a.force[d] - a.mass[d] * a.c_d[k];
+  }
+  a.reduced_rhs.resize(ni);
+  for (Eigen::Index j = 0; j < ni; ++j) a.reduced_rhs[j] = a.force[ind[static_cast<std::size_t>(j)]];
+  a.reduced_rhs.noalias() -= a.D.transpose() * a.residual_d;
+  a.llt.solveInPlace(a.reduced_rhs);
+  if (!a.reduced_rhs.allFinite()) {
+    throw ModelError(fmt::format("solve_accelerations: the reduced mass matrix is singular at t = {:.9g} s", t));
+  }
+  // q''_i, then q''_d = c_d − D q''_i, and Φ_dᵀ λ = (Q − N q'')_d.
+  qdd_.resize(n);
+  scatter(a.reduced_rhs, ind, qdd_);
+  a.x.noalias() = a.c_d - a.D * a.reduced_rhs;
+  scatter(a.x, dep, qdd_);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::Index d = dep[static_cast<std::size_t>(k)];
+    a.residual_d[k] = a.force[d] - a.mass[d] * qdd_[d];
+  }
+  if (jacobian_current_ && t == t_last_) {
+    lambda_ = work_.lu.transpose().solve(a.residual_d);
+  } else {
+    lambda_ = a.phi_d.transpose().solve(a.residual_d);
+  }
+  qddi = a.reduced_rhs;
 }
 
 void PartitionedDynamics::evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi,

@@ -10,12 +10,15 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "vbi/mbd/dynamics.hpp"
 #include "vbi/mbd/geometry.hpp"
 #include "vbi/mbd/kinematics.hpp"
 #include "vbi/mbd/partition.hpp"
@@ -391,6 +394,64 @@ TEST(VehicleBuilders, TrainCarsAsSeparateVehiclesStandWhereTheTrainHasThem) {
   EXPECT_EQ(cars[1].model.bodies[0].name, "body");
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(cars[k].initial.q, train.initial.q.segment(static_cast<Eigen::Index>(21 * k), 21));  // bit for bit
+  }
+}
+
+// PartitionedDynamics solves the equations of motion in the independent coordinates (the
+// reduced mass matrix Bᵀ N B, Cholesky) instead of the augmented matrix [N Φ_qᵀ; Φ_q 0]: the same
+// accelerations and multipliers as the augmented LU of mbd::solve_accelerations (the reference),
+// at states away from equilibrium, moving and pitching, with forces on the wheels, for each
+// built vehicle type (the railcar's light wheelsets under a 48 t body, the half car's 0.05 kg
+// spin-free wheels are the ill-conditioned cases). Bound: 1e-9 of the largest acceleration and
+// multiplier (both solves are backward stable; the condition number of the augmented matrix,
+// ~1e6 from the mass ratios, times the rounding unit).
+TEST(VehicleBuilders, ReducedAccelerationSolveMatchesTheAugmentedSystem) {
+  HalfCarParameters half;
+  half.body_mass_kg = 1200.0;
+  half.body_pitch_inertia_kg_m2 = 1800.0;
+  half.wheelbase_m = 2.7;
+  half.centre_of_mass_m = 1.1;
+  half.front_unsprung_mass_kg = 80.0;
+  half.rear_unsprung_mass_kg = 70.0;
+  half.front_suspension_stiffness_N_per_m = 40.0e3;
+  half.rear_suspension_stiffness_N_per_m = 30.0e3;
+  half.front_suspension_damping_N_s_per_m = 3.0e3;
+  half.rear_suspension_damping_N_s_per_m = 2.5e3;
+  const std::vector<std::pair<std::string, VehicleSpec>> vehicles{
+      {"half car", build_half_car(linear_wheels(350.0e3, 200.0, 0.3), half)},
+      {"railcar", build_railcar(linear_wheels(1.5e9, 0.0, 0.46), ice3_coach())}};
+  for (const auto& [name, v] : vehicles) {
+    const mbd::Model& model = v.model;
+    const Eigen::Index n = mbd::coordinate_count(model);
+    const mbd::Partition partition = mbd::choose_partition(model, mbd::constraint_jacobian(model, v.initial.q, 0.0));
+    mbd::PartitionedDynamics dynamics(model, partition, v.initial, mbd::NewtonOptions{1e-14, 50});
+    const Eigen::Index ni = dynamics.independent_count();
+    for (int trial = 0; trial < 3; ++trial) {
+      // Independent coordinates moved by up to 2 cm / 0.02 rad, rates of up to 0.5 (m or rad)/s.
+      Eigen::VectorXd z = mbd::gather(v.initial.q, partition.independent);
+      Eigen::VectorXd zd(ni);
+      for (Eigen::Index j = 0; j < ni; ++j) {
+        z[j] += 0.02 * std::sin(1.7 * static_cast<double>(j + 1) + trial);
+        zd[j] = 0.5 * std::cos(0.9 * static_cast<double>(j + 1) - trial) + (trial == 2 ? 30.0 : 0.0) * (j == 0);
+      }
+      dynamics.solve_configuration(0.0, z, zd);
+      Eigen::VectorXd external = Eigen::VectorXd::Zero(n);
+      for (const WheelSpec& w : v.wheels) {
+        mbd::add_point_force(dynamics.q(), w.body, mbd::Vec2::Zero(), mbd::Vec2(-0.1e4 * trial, 5.0e4), external);
+      }
+      Eigen::VectorXd zdd(ni);
+      dynamics.solve_accelerations(0.0, external, zdd);
+      Eigen::VectorXd qdd(n), lambda(mbd::constraint_count(model));
+      mbd::solve_accelerations(model, dynamics.q(), dynamics.qd(), 0.0, external, qdd, lambda);
+      const double acc_scale = qdd.cwiseAbs().maxCoeff(), force_scale = lambda.cwiseAbs().maxCoeff();
+      const double acc_error = (dynamics.qdd() - qdd).cwiseAbs().maxCoeff() / acc_scale;
+      const double lambda_error = (dynamics.lambda() - lambda).cwiseAbs().maxCoeff() / force_scale;
+      EXPECT_LT(acc_error, 1e-9) << name << ", state " << trial;
+      EXPECT_LT(lambda_error, 1e-9) << name << ", state " << trial;
+      EXPECT_LT((zdd - mbd::gather(qdd, partition.independent)).cwiseAbs().maxCoeff() / acc_scale, 1e-9) << name;
+      std::printf("[ measured ] %s, state %d: accelerations %.1e, multipliers %.1e of their largest\n", name.c_str(),
+                  trial, acc_error, lambda_error);
+    }
   }
 }
 

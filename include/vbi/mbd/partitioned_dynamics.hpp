@@ -16,6 +16,7 @@
 // lambda (the warm start of the next Newton solve) and the current partition. The Model must
 // outlive it.
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "vbi/integrate/ode_system.hpp"
@@ -46,9 +47,14 @@ class PartitionedDynamics {
   NewtonReport solve_configuration(double t, const ConstVecRef& qi, const ConstVecRef& qdi);
   /// Step 3 at the configuration of the last solve_configuration: fills q'' and lambda and
   /// writes q''_i. `external`: extra generalized forces (3 nb entries, or size 0 for none).
-  /// The augmented matrix [N Φ_qᵀ; Φ_q 0] and γ depend on (q, q', t) only: they are factored
-  /// once per configuration, and further calls with other external forces (a coupled system's
-  /// unit-load responses) only solve again.
+  /// The equations are those of the augmented matrix [N Φ_qᵀ; Φ_q 0] (mbd::solve_accelerations,
+  /// the reference), solved in the independent coordinates: with q'' = B q''_i + c,
+  /// B = [I; −Φ_d⁻¹ Φ_i], c = [0; Φ_d⁻¹ γ], the reduced mass matrix Bᵀ N B (n_i × n_i, symmetric
+  /// positive definite) gives q''_i from Bᵀ (Q − N c), and Φ_dᵀ λ = (Q − N q'')_d gives λ. Φ_d is
+  /// the velocity solve's factor; B, c and the Cholesky factor depend on (q, q', t) only: they
+  /// are made once per configuration, and further calls with other external forces (a coupled
+  /// system's unit-load responses) only solve again. The augmented LU is the fallback when the
+  /// reduced matrix is not positive definite (a massless independent coordinate).
   void solve_accelerations(double t, const ConstVecRef& external, VecRef qddi);
   /// Both steps.
   void evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi, const ConstVecRef& external,
@@ -71,14 +77,22 @@ class PartitionedDynamics {
   Eigen::VectorXd qdd_;
   Eigen::VectorXd lambda_;
   int max_newton_iterations_ = 0;
-  // The factored augmented matrix of the current configuration (invalid after a solve).
+  // The factored equations of motion of the current configuration (invalid after a solve):
+  // the reduced form (B, c, Cholesky of Bᵀ N B) or, when that fails, the augmented matrix.
   struct Augmented {
     bool valid = false;
+    bool reduced = false;
     double t = 0.0;
+    Eigen::VectorXd mass;  // N's diagonal
     Eigen::MatrixXd kkt, phi_q;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::VectorXd rhs, x;
+    Eigen::MatrixXd phi_i, D, weighted_D, reduced_mass;  // Φ_i, Φ_d⁻¹ Φ_i, N_d D, Bᵀ N B
+    Eigen::FullPivLU<Eigen::MatrixXd> phi_d;  // when the velocity solve's factor is stale
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    Eigen::VectorXd gamma, c_d, force, reduced_rhs, residual_d;
   };
+  bool factor_reduced(double t);
   Augmented augmented_;
   // Work arrays of the configuration solve (its Jacobian is Phi_q at (state_.q, t_last_)).
   ConstraintWorkspace work_;
