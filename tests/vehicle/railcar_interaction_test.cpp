@@ -355,6 +355,61 @@ std::vector<double> minus(const std::vector<double>& a, double c) {
   return out;
 }
 
+// Four one-body vehicles, each a wheel of mass `mass` on the contact spring, at the car's axles.
+std::string axle_masses(const Car& c, double mass) {
+  const double offsets[4] = {0.0, -c.axle_spacing, -c.bogie_spacing, -c.bogie_spacing - c.axle_spacing};
+  std::string text;
+  for (int j = 0; j < 4; ++j) {
+    text += fmt::format(R"(
+[[vehicles]]
+name = "axle{}"
+start = "{:.17g} m"
+speed = "{:.17g} m/s"
+[[vehicles.bodies]]
+name = "mass"
+mass = "{:.17g} kg"
+inertia = "1 kg m^2"
+x = "0 m"
+y = "0.46 m"
+[[vehicles.wheels]]
+body = "mass"
+{})",
+                        j + 1, lead_start + offsets[j], speed, mass, wheel_keys());
+  }
+  return text;
+}
+
+// The car's two bogies as half cars (the bogie frame the body, the wheelsets its unsprung
+// masses on the primary suspension), named front and rear.
+std::string bogies_as_half_cars(const Car& c) {
+  std::string text;
+  const char* names[2] = {"front", "rear"};
+  for (int k = 0; k < 2; ++k) {
+    text += fmt::format(R"(
+[[vehicles]]
+name = "{}"
+type = "half_car"
+start = "{:.17g} m"
+speed = "{:.17g} m/s"
+{}body_mass = "{:.17g} kg"
+body_pitch_inertia = "{:.17g} kg m^2"
+wheelbase = "{:.17g} m"
+centre_of_mass = "{:.17g} m"
+unsprung_mass = "{:.17g} kg"
+suspension_stiffness = "{:.17g} N/m"
+suspension_damping = "{:.17g} N s/m"
+)",
+                        names[k], lead_start - k * c.bogie_spacing, speed, wheel_keys(), c.bogie_mass,
+                        c.bogie_pitch_inertia, c.axle_spacing, c.axle_spacing / 2, c.wheelset_mass,
+                        c.primary_stiffness, c.primary_damping);
+  }
+  for (int j = 0; j < 4; ++j) {
+    text += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"{}\"\nwheel = \"{}\"\n",
+                        j + 1, names[j / 2], j % 2 == 0 ? "front_axle" : "rear_axle");
+  }
+  return text;
+}
+
 // ---- the probe ---------------------------------------------------------------------------------
 
 TEST(RailcarInteraction, ExploreNumbers) {
@@ -378,6 +433,48 @@ TEST(RailcarInteraction, ExploreNumbers) {
       const auto N = r.history.probe(fmt::format("N{}", j + 1));
       fmt::print("  N{} dN {:.3e} N\n", j + 1, max_difference(N, h.contact[static_cast<std::size_t>(j)]));
     }
+  }
+}
+
+TEST(RailcarInteraction, ExploreStiff) {
+  Car stiff;
+  const double S = stiff.bogie_spacing, s = stiff.axle_spacing;
+  stiff.body_pitch_inertia = stiff.body_mass * S * S / 4;
+  stiff.bogie_pitch_inertia = (stiff.bogie_mass + stiff.body_mass / 2) * s * s / 4;
+  const double mass = stiff.axle_load() / g;
+  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, mass));
+  const auto wm = m.history.probe("midspan");
+  fmt::print("masses: {:.2f} s, wmin {:.6e}\n", m.seconds, *std::min_element(wm.begin(), wm.end()));
+  for (double factor : {1.0, 1e3, 1e4}) {
+    Car c = stiff;
+    c.primary_stiffness *= factor;
+    c.secondary_stiffness *= factor;
+    const VbiRun r = run_case(beam_case(20) + railcar_vehicle(c));
+    const auto w = r.history.probe("midspan");
+    fmt::print("factor {}: {:.2f} s steps {}, dw/peak {:.3e}\n", factor, r.seconds, r.summary.stats.steps,
+               max_difference(w, wm) / peak(wm));
+  }
+}
+
+TEST(RailcarInteraction, ExploreSoft) {
+  Car soft;
+  soft.secondary_stiffness *= 1e-4;
+  soft.secondary_damping = 0.0;
+  const VbiRun r = run_case(beam_case(20) + railcar_vehicle(soft) + railcar_probes());
+  const VbiRun h = run_case(beam_case(20) + bogies_as_half_cars(soft), [](CaseSpec& spec) {
+    for (auto& v : spec.vehicles->vehicles) {
+      v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -Car{}.body_mass * g / 2)});
+    }
+  });
+  const VbiRun n = run_case(beam_case(20) + railcar_vehicle(Car{}) + railcar_probes());
+  fmt::print("soft {:.2f} s, half cars {:.2f} s\n", r.seconds, h.seconds);
+  const auto w = r.history.probe("midspan"), wh = h.history.probe("midspan"), wn = n.history.probe("midspan");
+  fmt::print("dw/peak soft {:.3e} nominal {:.3e}\n", max_difference(w, wh) / peak(wh), max_difference(wn, wh) / peak(wh));
+  for (int j = 1; j <= 4; ++j) {
+    const auto N = r.history.probe(fmt::format("N{}", j)), Nh = h.history.probe(fmt::format("N{}", j)),
+               Nn = n.history.probe(fmt::format("N{}", j));
+    fmt::print("N{}: dyn peak {:.4e}, soft {:.3e} N, nominal {:.3e} N\n", j, peak(minus(Nh, Car{}.axle_load())),
+               max_difference(N, Nh), max_difference(Nn, Nh));
   }
 }
 
