@@ -209,12 +209,10 @@ History modal_crossing(const LinearVehicle& v, const Beam& beam, int modes, doub
 
 // ---- vbi's runs --------------------------------------------------------------------------------
 
-class Collect final : public HistorySink {
- public:
+// A run's history: its columns and rows.
+struct Table {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const std::vector<double>& r) override { rows.push_back(r); }
   [[nodiscard]] std::vector<double> times() const {
     std::vector<double> out;
     for (const auto& r : rows) out.push_back(r[0]);
@@ -233,6 +231,16 @@ class Collect final : public HistorySink {
     ADD_FAILURE() << "no column for probe " << name;
     return {};
   }
+};
+
+class Collect final : public HistorySink {
+ public:
+  explicit Collect(Table& table) : table_(table) {}
+  void begin(const std::vector<std::string>& c) override { table_.columns = c; }
+  void row(const std::vector<double>& r) override { table_.rows.push_back(r); }
+
+ private:
+  Table& table_;
 };
 
 std::string beam_case(int elements) {
@@ -275,8 +283,9 @@ x = "10 m"
                      elements, beam.alpha(), beam.beta(), t_end, interval);
 }
 
+double contact_damping = 0.0;
 std::string wheel_keys() {
-  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\n", contact_stiffness);
+  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\ndamping = \"{:.17g} N s/m\"\n", contact_stiffness, contact_damping);
 }
 
 std::string railcar_vehicle(const Car& c, const std::string& name = "coach") {
@@ -313,7 +322,7 @@ std::string railcar_probes(const std::string& name = "coach") {
 }
 
 struct VbiRun {
-  Collect history;
+  Table history;
   RunSummary summary;
   double seconds = 0.0;
 };
@@ -324,7 +333,8 @@ VbiRun run_case(const std::string& text, void (*edit)(CaseSpec&) = nullptr) {
   if (edit) edit(spec);
   const BeamModel beam = BeamModel::build(spec.beam);
   VbiRun r;
-  r.summary = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &r.history);
+  Collect sink(r.history);
+  r.summary = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &sink);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.summary.status, RunStatus::Ok) << r.summary.message;
   return r;
@@ -412,28 +422,37 @@ suspension_damping = "{:.17g} N s/m"
 
 // ---- the probe ---------------------------------------------------------------------------------
 
-TEST(RailcarInteraction, ExploreNumbers) {
-  const Car car;
-  const Beam beam;
-  const LinearVehicle model = railcar_model(car);
-  auto t0 = std::chrono::steady_clock::now();
-  const History h = modal_crossing(model, beam, 100, 1e-5);
-  const double ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("modal 100 modes dt 1e-5: {:.3f} s, wmin {:.6e} amax {:.6e} abody {:.6e}\n", ms,
-             *std::min_element(h.w_mid.begin(), h.w_mid.end()), peak(h.a_mid), peak(h.a_body));
-  for (int elements : {20, 40}) {
-    const VbiRun r = run_case(beam_case(elements) + railcar_vehicle(car) + railcar_probes());
-    const auto t = r.history.times();
-    fmt::print("columns {}; t {} {} {} last {} ref last {}\n", fmt::join(r.history.columns, ","), t[0], t[1], t[2], t.back(), h.t.back());
-    const auto w = r.history.probe("midspan"), a = r.history.probe("midspan_acc"), ab = r.history.probe("body_acc");
-    fmt::print("vbi {} elements: {:.2f} s, rows {}, steps {}; dw {:.3e} da {:.3e} dab {:.3e} (rel peak)\n", elements,
-               r.seconds, r.history.rows.size(), r.summary.stats.steps, max_difference(w, h.w_mid) / peak(h.w_mid),
-               max_difference(a, h.a_mid) / peak(h.a_mid), max_difference(ab, h.a_body) / peak(h.a_body));
-    for (int j = 0; j < 4; ++j) {
-      const auto N = r.history.probe(fmt::format("N{}", j + 1));
-      fmt::print("  N{} dN {:.3e} N\n", j + 1, max_difference(N, h.contact[static_cast<std::size_t>(j)]));
+[[maybe_unused]] std::string with_rtol(std::string text, const char* rtol) {
+  const auto a = text.find("rtol = 1e-7");
+  text.replace(a, 11, std::string("rtol = ") + rtol);
+  const auto b = text.find("atol = 1e-7");
+  text.replace(b, 11, std::string("atol = ") + rtol);
+  return text;
+}
+
+// Each half car of bogies_as_half_cars() carries half the body's weight as a constant force at
+// its centre, with its primary springs' free lengths and its heights those of a builder that
+// knew the load (the railcar's geometry).
+void press_half_cars(CaseSpec& spec) {
+  const Car c;
+  const double W = c.body_mass * g / 2;  // per bogie
+  for (auto& v : spec.vehicles->vehicles) {
+    v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -W)});
+    const double per_axle = W / 2;
+    for (auto& sp : v.model.forces.springs) {
+      const double extra = per_axle / (2 * sp.stiffness_N_per_m);  // each half spring k/2 carries half
+      if (sp.name.ends_with("_top")) sp.free_length_m += extra;
+      if (sp.name.ends_with("_bottom")) sp.free_length_m -= extra;
+    }
+    for (std::size_t b = 0; b < v.model.bodies.size(); ++b) {
+      v.initial.q[mbd::coordinate_index(static_cast<mbd::BodyIndex>(b), mbd::Coordinate::Y)] -= per_axle / contact_stiffness;
     }
   }
+}
+
+TEST(RailcarInteraction, ExploreModal) {
+  const History h = modal_crossing(railcar_model(Car{}), Beam{}, 10, 1e-4);
+  EXPECT_GT(peak(h.w_mid), 0.0);
 }
 
 TEST(RailcarInteraction, ExploreStiff) {
@@ -442,39 +461,118 @@ TEST(RailcarInteraction, ExploreStiff) {
   stiff.body_pitch_inertia = stiff.body_mass * S * S / 4;
   stiff.bogie_pitch_inertia = (stiff.bogie_mass + stiff.body_mass / 2) * s * s / 4;
   const double mass = stiff.axle_load() / g;
-  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, mass));
-  const auto wm = m.history.probe("midspan");
-  fmt::print("masses: {:.2f} s, wmin {:.6e}\n", m.seconds, *std::min_element(wm.begin(), wm.end()));
-  for (double factor : {1.0, 1e3, 1e4}) {
+  std::string probes;
+  for (int j = 1; j <= 4; ++j) probes += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"axle{}\"\nwheel = \"mass\"\n", j, j);
+  for (double cd : {0.0, 3e5, 1e6}) {
+  contact_damping = cd;
+  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, mass) + probes);
+  const auto wm = m.history.probe("midspan"), am = m.history.probe("midspan_acc");
+  fmt::print("contact damping {}\n", cd);
+  for (double factor : {1e4, 1e5}) {
+    for (bool damp : {true}) {
+      Car c = stiff;
+      c.primary_stiffness *= factor;
+      c.secondary_stiffness *= factor;
+      if (damp) {
+        c.primary_damping *= std::sqrt(factor);
+        c.secondary_damping *= std::sqrt(factor);
+      }
+      const VbiRun r = run_case(beam_case(20) + railcar_vehicle(c) + railcar_probes());
+      const auto w = r.history.probe("midspan");
+      std::size_t k = 0;
+      const double d = max_difference(w, wm, &k);
+      double dn = 0.0;
+      for (int j = 1; j <= 4; ++j) dn = std::max(dn, max_difference(r.history.probe(fmt::format("N{}", j)), m.history.probe(fmt::format("N{}", j))));
+      fmt::print("factor {} damping scaled {}: {:.2f} s steps {}, dw/peak {:.3e} at t {:.3f}; da/peak {:.3e}; dN {:.3e} of dyn {:.3e}\n", factor, damp, r.seconds, r.summary.stats.steps,
+                 d / peak(wm), r.history.times()[k], max_difference(r.history.probe("midspan_acc"), am) / peak(am), dn, peak(minus(m.history.probe("N1"), stiff.axle_load())));
+    }
+  }
+  }
+  contact_damping = 0.0;
+}
+
+TEST(RailcarInteraction, ExploreStiffModal) {
+  Car stiff;
+  const double S = stiff.bogie_spacing, s = stiff.axle_spacing;
+  stiff.body_pitch_inertia = stiff.body_mass * S * S / 4;
+  stiff.bogie_pitch_inertia = (stiff.bogie_mass + stiff.body_mass / 2) * s * s / 4;
+  LinearVehicle masses;
+  masses.M = Eigen::MatrixXd::Identity(4, 4) * (stiff.axle_load() / g);
+  masses.C = Eigen::MatrixXd::Zero(4, 4);
+  masses.K = Eigen::MatrixXd::Zero(4, 4);
+  masses.wheel_dof = {0, 1, 2, 3};
+  masses.wheel_offset = {0.0, -s, -S, -S - s};
+  masses.static_load.assign(4, stiff.axle_load());
+  const History hm = modal_crossing(masses, Beam{}, 50, 1e-5);
+  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, stiff.axle_load() / g) + "[[probes]]\nname = \"N1\"\nquantity = \"contact_force\"\nvehicle = \"axle1\"\nwheel = \"mass\"\n");
+  fmt::print("masses vbi vs modal: dw {:.3e} dN1 {:.3e}\n", max_difference(m.history.probe("midspan"), hm.w_mid) / peak(hm.w_mid),
+             max_difference(m.history.probe("N1"), hm.contact[0]));
+  for (double factor : {1e3, 1e4, 1e5, 1e6}) {
     Car c = stiff;
     c.primary_stiffness *= factor;
     c.secondary_stiffness *= factor;
-    const VbiRun r = run_case(beam_case(20) + railcar_vehicle(c));
-    const auto w = r.history.probe("midspan");
-    fmt::print("factor {}: {:.2f} s steps {}, dw/peak {:.3e}\n", factor, r.seconds, r.summary.stats.steps,
-               max_difference(w, wm) / peak(wm));
+    const History h = modal_crossing(railcar_model(c), Beam{}, 50, 1e-5);
+    double dn = 0.0;
+    std::size_t k = 0;
+    for (int j = 0; j < 4; ++j) dn = std::max(dn, max_difference(h.contact[j], hm.contact[j], j == 0 ? &k : nullptr));
+    fmt::print("modal factor {}: dw {:.3e} da {:.3e} dN {:.3e} (N1 at t {:.3f}: {:.6e} vs {:.6e})\n", factor, max_difference(h.w_mid, hm.w_mid) / peak(hm.w_mid),
+               max_difference(h.a_mid, hm.a_mid) / peak(hm.a_mid), dn, h.t[k], h.contact[0][k], hm.contact[0][k]);
   }
 }
 
+TEST(RailcarInteraction, ExploreSensitivity) {
+  const History ref = modal_crossing(railcar_model(Car{}), Beam{}, 100, 1e-5);
+  auto show = [&](const char* what, const Car& c) {
+    const History h = modal_crossing(railcar_model(c), Beam{}, 100, 1e-5);
+    fmt::print("{}: dw {:.3e} da {:.3e} dab {:.3e}\n", what, max_difference(h.w_mid, ref.w_mid) / peak(ref.w_mid),
+               max_difference(h.a_mid, ref.a_mid) / peak(ref.a_mid), max_difference(h.a_body, ref.a_body) / peak(ref.a_body));
+  };
+  Car c;
+  c.bogie_pitch_inertia *= 1.19;
+  show("bogie pitch +19%", c);
+  c = Car{};
+  c.body_pitch_inertia *= 1.1;
+  show("body pitch +10%", c);
+  c = Car{};
+  c.primary_stiffness *= 1.1;
+  show("primary k +10%", c);
+  c = Car{};
+  c.secondary_stiffness *= 1.1;
+  show("secondary k +10%", c);
+  c = Car{};
+  c.secondary_damping *= 1.1;
+  show("secondary c +10%", c);
+  c = Car{};
+  c.wheelset_mass *= 1.1;
+  show("wheelset m +10%", c);
+  fmt::print("min contact force {:.4e}\n", *std::min_element(ref.contact[0].begin(), ref.contact[0].end()));
+}
+
 TEST(RailcarInteraction, ExploreSoft) {
+  for (double factor : {1e-4, 1e-6}) {
   Car soft;
-  soft.secondary_stiffness *= 1e-4;
+  soft.secondary_stiffness *= factor;
   soft.secondary_damping = 0.0;
   const VbiRun r = run_case(beam_case(20) + railcar_vehicle(soft) + railcar_probes());
-  const VbiRun h = run_case(beam_case(20) + bogies_as_half_cars(soft), [](CaseSpec& spec) {
-    for (auto& v : spec.vehicles->vehicles) {
-      v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -Car{}.body_mass * g / 2)});
-    }
-  });
+  const VbiRun h = run_case(beam_case(20) + bogies_as_half_cars(soft), press_half_cars);
   const VbiRun n = run_case(beam_case(20) + railcar_vehicle(Car{}) + railcar_probes());
-  fmt::print("soft {:.2f} s, half cars {:.2f} s\n", r.seconds, h.seconds);
+  Car stiff_secondary;
+  stiff_secondary.secondary_stiffness *= 10;
+  const VbiRun n10 = run_case(beam_case(20) + railcar_vehicle(stiff_secondary) + railcar_probes());
+  fmt::print("factor {}: soft {:.2f} s, half cars {:.2f} s\n", factor, r.seconds, h.seconds);
   const auto w = r.history.probe("midspan"), wh = h.history.probe("midspan"), wn = n.history.probe("midspan");
-  fmt::print("dw/peak soft {:.3e} nominal {:.3e}\n", max_difference(w, wh) / peak(wh), max_difference(wn, wh) / peak(wh));
+  std::size_t k = 0;
+  const double d = max_difference(w, wh, &k);
+  fmt::print("dw/peak soft {:.3e} (t {:.3f}) nominal {:.3e} 10x secondary {:.3e}\n", d / peak(wh), r.history.times()[k], max_difference(wn, wh) / peak(wh),
+             max_difference(n10.history.probe("midspan"), wh) / peak(wh));
+  const auto a = r.history.probe("midspan_acc"), ah = h.history.probe("midspan_acc"), an = n.history.probe("midspan_acc");
+  fmt::print("da/peak soft {:.3e} nominal {:.3e}\n", max_difference(a, ah) / peak(ah), max_difference(an, ah) / peak(ah));
   for (int j = 1; j <= 4; ++j) {
     const auto N = r.history.probe(fmt::format("N{}", j)), Nh = h.history.probe(fmt::format("N{}", j)),
                Nn = n.history.probe(fmt::format("N{}", j));
-    fmt::print("N{}: dyn peak {:.4e}, soft {:.3e} N, nominal {:.3e} N\n", j, peak(minus(Nh, Car{}.axle_load())),
+    fmt::print("N{}: N0 {:.6e} {:.6e}, dyn peak {:.4e}, soft {:.3e} N, nominal {:.3e} N\n", j, N[0], Nh[0], peak(minus(Nh, Car{}.axle_load())),
                max_difference(N, Nh), max_difference(Nn, Nh));
+  }
   }
 }
 
