@@ -1,27 +1,32 @@
 // A railway car ([[vehicles]] type = "railcar") crossing a simply supported beam, against
-// references that use none of vbi's beam or vehicle code:
+// references that share none of vbi's railcar code:
 //
 //   1. an independent modal solution written here: the beam by its sine modes (closed-form ωₙ,
 //      mass-normalised shapes), the car as the textbook 10-DOF linear model (body and bogies
-//      bounce and pitch, wheelsets bounce), wheels on linear contact springs, integrated by the
-//      average-acceleration Newmark rule with a fixed small step;
+//      bounce and pitch, wheelsets bounce), each wheelset on a linear contact spring to the
+//      beam, integrated by the average-acceleration Newmark rule with a fixed small step;
 //   2. the limit of a very stiff suspension: the car's four axles as independent moving masses
-//      (one-wheel vbi vehicles) when its inertias are those of point masses at the axles;
+//      (one-body vbi vehicles, each its own wheel) when its pitch inertias are those of point
+//      masses at the axles;
 //   3. the limit of a very soft secondary suspension: the body's weight as dead load on the
-//      bogies (two vbi half cars, the bogies, each pressed by a constant force).
+//      bogies (two vbi half cars, the bogies, each pressed by a constant force at its centre).
 //
 // The car is an ICE 3 intermediate car (cases/trains/ice3.toml: Goicolea 2014 via TTB-2D) on
 // the 20 m deck of cases/rail_ss_20m.toml (EI = 8.0e10 N m², 25 t/m, f₁ = 7.02 Hz) at 300 km/h.
 // The wheels roll on a linear contact spring of 1e9 N/m (the tangent stiffness of a Hertz
-// wheel of that load is 1.4e9 N/m; a rail pad is softer). The car starts at rest in static
-// equilibrium on the rigid approach, its leading axle 0.5 m before the bridge: vbi's static
-// start then leaves the beam undeformed and every spring at its static load, and so starts the
-// reference (its coordinates are deviations from that state, zero at t = 0).
+// wheel of that load is 1.4e9 N/m; a rail pad is softer). The car starts in static equilibrium
+// on the rigid approach, its leading axle 0.5 m before the bridge: vbi's static start then
+// leaves the beam undeformed and every spring at its static load (gravity is balanced; the
+// beam's own weight is not in its deflection), and so starts the reference, whose coordinates
+// are deviations from that state, zero at t = 0. vbi hangs each wheelset from its bogie, and each
+// bogie from the body, by horizontal links at the centres' common height, so that no pitch drags
+// a body along x: its linearisation is the textbook model (tests/vehicle/builders_test.cpp).
+//
+// Run time (release): about 4 s, most of it vbi's six runs.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -29,7 +34,6 @@
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "vbi/case/load_case.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
@@ -213,11 +217,6 @@ History modal_crossing(const LinearVehicle& v, const Beam& beam, int modes, doub
 struct Table {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
-  [[nodiscard]] std::vector<double> times() const {
-    std::vector<double> out;
-    for (const auto& r : rows) out.push_back(r[0]);
-    return out;
-  }
   /// The column of probe `name` (its value, not its _daf).
   [[nodiscard]] std::vector<double> probe(const std::string& name) const {
     for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -243,6 +242,9 @@ class Collect final : public HistorySink {
   Table& table_;
 };
 
+// The deck as Hermite beam elements (consistent mass, no rotary inertia: Bernoulli–Euler, as the
+// sine modes), BDF at rtol = atol = 1e-7 (atol relative to the deflection scale), the history
+// sampled every millisecond.
 std::string beam_case(int elements) {
   const Beam beam;
   return fmt::format(R"(
@@ -283,15 +285,16 @@ x = "10 m"
                      elements, beam.alpha(), beam.beta(), t_end, interval);
 }
 
-double contact_damping = 0.0;
-std::string wheel_keys() {
-  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\ndamping = \"{:.17g} N s/m\"\n", contact_stiffness, contact_damping);
+/// Every wheel's keys: the linear contact spring, with `damping` (N s/m) in parallel.
+std::string wheel_keys(double damping) {
+  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\ndamping = \"{:.17g} N s/m\"\n",
+                     contact_stiffness, damping);
 }
 
-std::string railcar_vehicle(const Car& c, const std::string& name = "coach") {
+std::string railcar_vehicle(const Car& c, double contact_damping = 0.0) {
   return fmt::format(R"(
 [[vehicles]]
-name = "{}"
+name = "coach"
 type = "railcar"
 start = "{} m"
 speed = "{:.17g} m/s"
@@ -307,16 +310,17 @@ primary_damping = "{:.17g} N s/m"
 secondary_stiffness = "{:.17g} N/m"
 secondary_damping = "{:.17g} N s/m"
 )",
-                     name, lead_start, speed, wheel_keys(), c.body_mass, c.body_pitch_inertia, c.bogie_mass,
+                     lead_start, speed, wheel_keys(contact_damping), c.body_mass, c.body_pitch_inertia, c.bogie_mass,
                      c.bogie_pitch_inertia, c.wheelset_mass, c.bogie_spacing, c.axle_spacing, c.primary_stiffness,
                      c.primary_damping, c.secondary_stiffness, c.secondary_damping);
 }
 
-std::string railcar_probes(const std::string& name = "coach") {
-  std::string text = fmt::format("[[probes]]\nname = \"body_acc\"\nquantity = \"ay\"\nvehicle = \"{}\"\nbody = \"body\"\n", name);
+// The body's vertical acceleration and the four contact forces N1 … N4 (front to rear).
+std::string railcar_probes() {
+  std::string text = "[[probes]]\nname = \"body_acc\"\nquantity = \"ay\"\nvehicle = \"coach\"\nbody = \"body\"\n";
   for (int j = 1; j <= 4; ++j) {
-    text += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"{}\"\nwheel = \"wheelset{}\"\n",
-                        j, name, j);
+    text += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"coach\"\nwheel = \"wheelset{}\"\n",
+                        j, j);
   }
   return text;
 }
@@ -324,19 +328,18 @@ std::string railcar_probes(const std::string& name = "coach") {
 struct VbiRun {
   Table history;
   RunSummary summary;
-  double seconds = 0.0;
+  [[nodiscard]] std::vector<double> contact(int j) const { return history.probe(fmt::format("N{}", j + 1)); }
 };
 
 VbiRun run_case(const std::string& text, void (*edit)(CaseSpec&) = nullptr) {
-  const auto start = std::chrono::steady_clock::now();
   CaseSpec spec = load_case_from_string(text, "railcar.toml");
   if (edit) edit(spec);
   const BeamModel beam = BeamModel::build(spec.beam);
   VbiRun r;
   Collect sink(r.history);
   r.summary = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &sink);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.summary.status, RunStatus::Ok) << r.summary.message;
+  EXPECT_EQ(r.history.rows.size(), static_cast<std::size_t>(std::lround(t_end / interval)) + 1);
   return r;
 }
 
@@ -346,51 +349,59 @@ double peak(const std::vector<double>& x) {
   return p;
 }
 
-// max_k |a_k − b_k| over the common samples, and the index where it is largest.
-double max_difference(const std::vector<double>& a, const std::vector<double>& b, std::size_t* where = nullptr) {
+/// max_k |a_k − b_k| over the samples of both (the same times: 0, interval, …, t_end).
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
   double d = 0.0;
-  const std::size_t n = std::min(a.size(), b.size());
-  for (std::size_t k = 0; k < n; ++k) {
-    if (std::abs(a[k] - b[k]) > d) {
-      d = std::abs(a[k] - b[k]);
-      if (where) *where = k;
-    }
-  }
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) d = std::max(d, std::abs(a[k] - b[k]));
   return d;
 }
 
-std::vector<double> minus(const std::vector<double>& a, double c) {
-  std::vector<double> out(a);
-  for (double& v : out) v -= c;
-  return out;
+/// max |a − b| / max |b|.
+double relative_to_peak(const std::vector<double>& a, const std::vector<double>& b) {
+  return max_difference(a, b) / peak(b);
 }
 
-// Four one-body vehicles, each a wheel of mass `mass` on the contact spring, at the car's axles.
-std::string axle_masses(const Car& c, double mass) {
+/// The dynamic part of a contact force: max |N − N₀|.
+double dynamic_amplitude(const std::vector<double>& N, double N0) {
+  double p = 0.0;
+  for (double v : N) p = std::max(p, std::abs(v - N0));
+  return p;
+}
+
+// Four one-body vehicles at the car's axles, each a mass `mass` that is its own wheel on the
+// contact spring (its spin, 1 kg m², is free and carries nothing).
+std::string axle_masses(const Car& c, double mass, double contact_damping) {
   const double offsets[4] = {0.0, -c.axle_spacing, -c.bogie_spacing, -c.bogie_spacing - c.axle_spacing};
   std::string text;
   for (int j = 0; j < 4; ++j) {
     text += fmt::format(R"(
 [[vehicles]]
-name = "axle{}"
-start = "{:.17g} m"
-speed = "{:.17g} m/s"
+name = "axle{0}"
+start = "{1:.17g} m"
+speed = "{2:.17g} m/s"
 [[vehicles.bodies]]
 name = "mass"
-mass = "{:.17g} kg"
+mass = "{3:.17g} kg"
 inertia = "1 kg m^2"
 x = "0 m"
 y = "0.46 m"
 [[vehicles.wheels]]
 body = "mass"
-{})",
-                        j + 1, lead_start + offsets[j], speed, mass, wheel_keys());
+{4}[[probes]]
+name = "N{0}"
+quantity = "contact_force"
+vehicle = "axle{0}"
+wheel = "mass"
+)",
+                        j + 1, lead_start + offsets[j], speed, mass, wheel_keys(contact_damping));
   }
   return text;
 }
 
-// The car's two bogies as half cars (the bogie frame the body, the wheelsets its unsprung
-// masses on the primary suspension), named front and rear.
+// The car's two bogies without the body, each as a half car (the bogie frame its body, the
+// wheelsets its unsprung masses on the primary suspension), named front and rear, with the
+// probes N1 … N4 of railcar_probes().
 std::string bogies_as_half_cars(const Car& c) {
   std::string text;
   const char* names[2] = {"front", "rear"};
@@ -409,7 +420,7 @@ unsprung_mass = "{:.17g} kg"
 suspension_stiffness = "{:.17g} N/m"
 suspension_damping = "{:.17g} N s/m"
 )",
-                        names[k], lead_start - k * c.bogie_spacing, speed, wheel_keys(), c.bogie_mass,
+                        names[k], lead_start - k * c.bogie_spacing, speed, wheel_keys(0.0), c.bogie_mass,
                         c.bogie_pitch_inertia, c.axle_spacing, c.axle_spacing / 2, c.wheelset_mass,
                         c.primary_stiffness, c.primary_damping);
   }
@@ -420,29 +431,21 @@ suspension_damping = "{:.17g} N s/m"
   return text;
 }
 
-// ---- the probe ---------------------------------------------------------------------------------
-
-[[maybe_unused]] std::string with_rtol(std::string text, const char* rtol) {
-  const auto a = text.find("rtol = 1e-7");
-  text.replace(a, 11, std::string("rtol = ") + rtol);
-  const auto b = text.find("atol = 1e-7");
-  text.replace(b, 11, std::string("atol = ") + rtol);
-  return text;
-}
-
-// Each half car of bogies_as_half_cars() carries half the body's weight as a constant force at
-// its centre, with its primary springs' free lengths and its heights those of a builder that
-// knew the load (the railcar's geometry).
+// Presses each half car of bogies_as_half_cars() with half the car body's weight, a constant
+// vertical force at its centre (the bogie centre), and gives it the geometry of a builder that
+// knew that load: the primary springs' free lengths carry it (each spring of a pair, k/2, half
+// of the axle's share) and every centre sits lower by the wheel's extra overlap. Without the
+// free lengths the static start finds the load 49 mm further down the 0.5 m spring pairs: the
+// links tilt and the pairs are no longer symmetric, which gives the bogie a pitch stiffness of
+// its own (Σ F Δy, builders.cpp) and moved the contact forces by 100 N, 2 % of their dynamic part.
 void press_half_cars(CaseSpec& spec) {
-  const Car c;
-  const double W = c.body_mass * g / 2;  // per bogie
-  for (auto& v : spec.vehicles->vehicles) {
-    v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -W)});
-    const double per_axle = W / 2;
-    for (auto& sp : v.model.forces.springs) {
-      const double extra = per_axle / (2 * sp.stiffness_N_per_m);  // each half spring k/2 carries half
-      if (sp.name.ends_with("_top")) sp.free_length_m += extra;
-      if (sp.name.ends_with("_bottom")) sp.free_length_m -= extra;
+  const double per_bogie = Car{}.body_mass * g / 2, per_axle = per_bogie / 2;
+  for (VehicleSpec& v : spec.vehicles->vehicles) {
+    v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -per_bogie)});
+    for (mbd::SpringDamperActuator& s : v.model.forces.springs) {
+      const double extra = (per_axle / 2) / s.stiffness_N_per_m;
+      if (s.name.ends_with("_top")) s.free_length_m += extra;        // in compression
+      if (s.name.ends_with("_bottom")) s.free_length_m -= extra;     // in tension
     }
     for (std::size_t b = 0; b < v.model.bodies.size(); ++b) {
       v.initial.q[mbd::coordinate_index(static_cast<mbd::BodyIndex>(b), mbd::Coordinate::Y)] -= per_axle / contact_stiffness;
@@ -450,129 +453,134 @@ void press_half_cars(CaseSpec& spec) {
   }
 }
 
-TEST(RailcarInteraction, ExploreModal) {
-  const History h = modal_crossing(railcar_model(Car{}), Beam{}, 10, 1e-4);
-  EXPECT_GT(peak(h.w_mid), 0.0);
+// ---- the tests ---------------------------------------------------------------------------------
+
+// The ICE 3 car over the 20 m deck at 300 km/h against the independent modal solution: the
+// mid-span deflection and acceleration and the body's vertical acceleration within 1 % of their
+// peaks, the contact forces within 1 % of their dynamic part.
+TEST(RailcarInteraction, RailcarCrossingSimplySupportedBeamMatchesIndependentModalSolution) {
+  const Car car;
+  const Beam beam;
+  const LinearVehicle model = railcar_model(car);
+  // The reference with 100 modes (to 4.9 kHz) and a step of 10 µs. Against 200 modes at 5 µs it
+  // is within 1e-7 (deflection), 2.7e-4 (mid-span acceleration) and 3e-7 (body) of the peaks;
+  // the coarse one below (50 modes, 20 µs) shows it here, within 0.2 %.
+  const History ref = modal_crossing(model, beam, 100, 1e-5);
+  const History coarse = modal_crossing(model, beam, 50, 2e-5);
+  EXPECT_LT(relative_to_peak(coarse.w_mid, ref.w_mid), 2e-3);
+  EXPECT_LT(relative_to_peak(coarse.a_mid, ref.a_mid), 2e-3);
+  EXPECT_LT(relative_to_peak(coarse.a_body, ref.a_body), 2e-3);
+  // The reference's contact springs are bilateral, vbi's unilateral: the same while every wheel
+  // stays pressed (the least force is 1.47e5 N of the 1.52e5 N static load).
+  for (const auto& N : ref.contact) EXPECT_GT(*std::min_element(N.begin(), N.end()), 0.5 * car.axle_load());
+
+  // vbi with 20 elements (1 m): against the 200-mode reference within 3e-6 (deflection), 1.4e-3
+  // (mid-span acceleration) and 1e-5 (body) of the peaks; 40 elements at rtol 1e-9 within 2e-7,
+  // 3e-4 and 1.3e-6. Both sides are converged to 0.15 % or better.
+  const VbiRun run = run_case(beam_case(20) + railcar_vehicle(car) + railcar_probes());
+  const double dw = relative_to_peak(run.history.probe("midspan"), ref.w_mid);
+  const double da = relative_to_peak(run.history.probe("midspan_acc"), ref.a_mid);
+  const double db = relative_to_peak(run.history.probe("body_acc"), ref.a_body);
+  // 1 %: what an independent model is asked to show. Measured: 3e-6, 1.4e-3 and 1e-5. It fails for
+  // a model that differs in a parameter by 10 %: the primary or secondary stiffness or the
+  // secondary damping (the body's acceleration by 5–7 %), the wheelset mass (the deflection by
+  // 1.2 %, the mid-span acceleration by 10 %).
+  EXPECT_LT(dw, 1e-2) << "mid-span deflection, peak " << peak(ref.w_mid) << " m";
+  EXPECT_LT(da, 1e-2) << "mid-span acceleration, peak " << peak(ref.a_mid) << " m/s²";
+  EXPECT_LT(db, 1e-2) << "body acceleration, peak " << peak(ref.a_body) << " m/s²";
+  for (int j = 0; j < 4; ++j) {
+    const auto& N = ref.contact[static_cast<std::size_t>(j)];
+    const std::vector<double> Nv = run.contact(j);
+    ASSERT_FALSE(Nv.empty());
+    // The static wheel load at rest on the approach: the lever rule, to rounding.
+    EXPECT_NEAR(Nv.front(), car.axle_load(), 1e-9 * car.axle_load()) << "wheelset" << j + 1;
+    // Measured: 11–16 N of a dynamic part of 3.8–5.6 kN (0.3 %).
+    EXPECT_LT(max_difference(Nv, N), 1e-2 * dynamic_amplitude(N, car.axle_load())) << "wheelset" << j + 1;
+  }
+  RecordProperty("deflection_error", fmt::format("{:.2e}", dw));
+  RecordProperty("acceleration_error", fmt::format("{:.2e}", da));
+  RecordProperty("body_acceleration_error", fmt::format("{:.2e}", db));
 }
 
-TEST(RailcarInteraction, ExploreStiff) {
+// A car whose primary and secondary springs are 1e5 times the ICE 3's (2.4e11 and 7e10 N/m,
+// 240 and 70 times the contact spring; dampers scaled by √1e5, the same damping ratios) is rigid
+// above its wheels. Rigid, it has four coordinates, one per axle, and when its pitch inertias
+// are those of point masses (the body's m_c S²/4, two halves over the bogie centres; each bogie's
+// (m_b + m_c/2) s²/4, since the body's half rides on the bogie centre and does not pitch with it)
+// its kinetic energy is that of four independent masses m_w + m_b/2 + m_c/4 at the axles, exactly:
+// the beam then sees four moving masses on their contact springs. With the real pitch inertias it
+// does not (measured: 1.4 % in deflection).
+//
+// The contact springs carry a damper (1e6 N s/m, 13 % of critical for an axle's share of the
+// car): undamped, each axle's bounce on its contact spring (40 Hz) rings after every entry and
+// exit, and its frequency differs between the stiff car and the masses by O(k_c / k_suspension):
+// the phase drift dominates the accelerations and the contact forces (7 % and 50 % of their
+// dynamic parts at this stiffness, as the independent modal model gives too).
+TEST(RailcarInteraction, RailcarWithStiffSuspensionEqualsItsAxlesAsMovingMasses) {
+  constexpr double factor = 1e5, contact_damper = 1e6;
   Car stiff;
   const double S = stiff.bogie_spacing, s = stiff.axle_spacing;
   stiff.body_pitch_inertia = stiff.body_mass * S * S / 4;
   stiff.bogie_pitch_inertia = (stiff.bogie_mass + stiff.body_mass / 2) * s * s / 4;
-  const double mass = stiff.axle_load() / g;
-  std::string probes;
-  for (int j = 1; j <= 4; ++j) probes += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"axle{}\"\nwheel = \"mass\"\n", j, j);
-  for (double cd : {0.0, 3e5, 1e6}) {
-  contact_damping = cd;
-  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, mass) + probes);
-  const auto wm = m.history.probe("midspan"), am = m.history.probe("midspan_acc");
-  fmt::print("contact damping {}\n", cd);
-  for (double factor : {1e4, 1e5}) {
-    for (bool damp : {true}) {
-      Car c = stiff;
-      c.primary_stiffness *= factor;
-      c.secondary_stiffness *= factor;
-      if (damp) {
-        c.primary_damping *= std::sqrt(factor);
-        c.secondary_damping *= std::sqrt(factor);
-      }
-      const VbiRun r = run_case(beam_case(20) + railcar_vehicle(c) + railcar_probes());
-      const auto w = r.history.probe("midspan");
-      std::size_t k = 0;
-      const double d = max_difference(w, wm, &k);
-      double dn = 0.0;
-      for (int j = 1; j <= 4; ++j) dn = std::max(dn, max_difference(r.history.probe(fmt::format("N{}", j)), m.history.probe(fmt::format("N{}", j))));
-      fmt::print("factor {} damping scaled {}: {:.2f} s steps {}, dw/peak {:.3e} at t {:.3f}; da/peak {:.3e}; dN {:.3e} of dyn {:.3e}\n", factor, damp, r.seconds, r.summary.stats.steps,
-                 d / peak(wm), r.history.times()[k], max_difference(r.history.probe("midspan_acc"), am) / peak(am), dn, peak(minus(m.history.probe("N1"), stiff.axle_load())));
-    }
+  stiff.primary_stiffness *= factor;
+  stiff.secondary_stiffness *= factor;
+  stiff.primary_damping *= std::sqrt(factor);
+  stiff.secondary_damping *= std::sqrt(factor);
+  const double axle_load = stiff.axle_load();
+
+  const VbiRun masses = run_case(beam_case(20) + axle_masses(stiff, axle_load / g, contact_damper));
+  const VbiRun car = run_case(beam_case(20) + railcar_vehicle(stiff, contact_damper) + railcar_probes());
+  const auto w = masses.history.probe("midspan"), a = masses.history.probe("midspan_acc");
+  // The residual is the suspension's compliance, first order in 1/factor: the deflection's was
+  // 7.5e-4 of its peak at 1e4, 6.7e-5 at 1e5; the acceleration's 8.8 % and 0.89 %.
+  EXPECT_LT(relative_to_peak(car.history.probe("midspan"), w), 1e-3);
+  EXPECT_LT(relative_to_peak(car.history.probe("midspan_acc"), a), 2e-2);
+  for (int j = 0; j < 4; ++j) {
+    const std::vector<double> N = masses.contact(j), Nc = car.contact(j);
+    ASSERT_FALSE(N.empty());
+    EXPECT_NEAR(Nc.front(), N.front(), 1e-9 * axle_load) << "static load, wheelset" << j + 1;
+    // Measured: 2.7 % of the dynamic part (8.8 kN).
+    EXPECT_LT(max_difference(Nc, N), 5e-2 * dynamic_amplitude(N, axle_load)) << "wheelset" << j + 1;
   }
-  }
-  contact_damping = 0.0;
+
+  // The test can fail: the same stiff car with the ICE 3's pitch inertias is no set of four
+  // masses, and departs from them by more than ten times the deflection's tolerance.
+  Car pitching = stiff;
+  pitching.body_pitch_inertia = Car{}.body_pitch_inertia;
+  pitching.bogie_pitch_inertia = Car{}.bogie_pitch_inertia;
+  const VbiRun other = run_case(beam_case(20) + railcar_vehicle(pitching, contact_damper));
+  EXPECT_GT(relative_to_peak(other.history.probe("midspan"), w), 1e-2);
 }
 
-TEST(RailcarInteraction, ExploreStiffModal) {
-  Car stiff;
-  const double S = stiff.bogie_spacing, s = stiff.axle_spacing;
-  stiff.body_pitch_inertia = stiff.body_mass * S * S / 4;
-  stiff.bogie_pitch_inertia = (stiff.bogie_mass + stiff.body_mass / 2) * s * s / 4;
-  LinearVehicle masses;
-  masses.M = Eigen::MatrixXd::Identity(4, 4) * (stiff.axle_load() / g);
-  masses.C = Eigen::MatrixXd::Zero(4, 4);
-  masses.K = Eigen::MatrixXd::Zero(4, 4);
-  masses.wheel_dof = {0, 1, 2, 3};
-  masses.wheel_offset = {0.0, -s, -S, -S - s};
-  masses.static_load.assign(4, stiff.axle_load());
-  const History hm = modal_crossing(masses, Beam{}, 50, 1e-5);
-  const VbiRun m = run_case(beam_case(20) + axle_masses(stiff, stiff.axle_load() / g) + "[[probes]]\nname = \"N1\"\nquantity = \"contact_force\"\nvehicle = \"axle1\"\nwheel = \"mass\"\n");
-  fmt::print("masses vbi vs modal: dw {:.3e} dN1 {:.3e}\n", max_difference(m.history.probe("midspan"), hm.w_mid) / peak(hm.w_mid),
-             max_difference(m.history.probe("N1"), hm.contact[0]));
-  for (double factor : {1e3, 1e4, 1e5, 1e6}) {
-    Car c = stiff;
-    c.primary_stiffness *= factor;
-    c.secondary_stiffness *= factor;
-    const History h = modal_crossing(railcar_model(c), Beam{}, 50, 1e-5);
-    double dn = 0.0;
-    std::size_t k = 0;
-    for (int j = 0; j < 4; ++j) dn = std::max(dn, max_difference(h.contact[j], hm.contact[j], j == 0 ? &k : nullptr));
-    fmt::print("modal factor {}: dw {:.3e} da {:.3e} dN {:.3e} (N1 at t {:.3f}: {:.6e} vs {:.6e})\n", factor, max_difference(h.w_mid, hm.w_mid) / peak(hm.w_mid),
-               max_difference(h.a_mid, hm.a_mid) / peak(hm.a_mid), dn, h.t[k], h.contact[0][k], hm.contact[0][k]);
-  }
-}
-
-TEST(RailcarInteraction, ExploreSensitivity) {
-  const History ref = modal_crossing(railcar_model(Car{}), Beam{}, 100, 1e-5);
-  auto show = [&](const char* what, const Car& c) {
-    const History h = modal_crossing(railcar_model(c), Beam{}, 100, 1e-5);
-    fmt::print("{}: dw {:.3e} da {:.3e} dab {:.3e}\n", what, max_difference(h.w_mid, ref.w_mid) / peak(ref.w_mid),
-               max_difference(h.a_mid, ref.a_mid) / peak(ref.a_mid), max_difference(h.a_body, ref.a_body) / peak(ref.a_body));
-  };
-  Car c;
-  c.bogie_pitch_inertia *= 1.19;
-  show("bogie pitch +19%", c);
-  c = Car{};
-  c.body_pitch_inertia *= 1.1;
-  show("body pitch +10%", c);
-  c = Car{};
-  c.primary_stiffness *= 1.1;
-  show("primary k +10%", c);
-  c = Car{};
-  c.secondary_stiffness *= 1.1;
-  show("secondary k +10%", c);
-  c = Car{};
-  c.secondary_damping *= 1.1;
-  show("secondary c +10%", c);
-  c = Car{};
-  c.wheelset_mass *= 1.1;
-  show("wheelset m +10%", c);
-  fmt::print("min contact force {:.4e}\n", *std::min_element(ref.contact[0].begin(), ref.contact[0].end()));
-}
-
-TEST(RailcarInteraction, ExploreSoft) {
-  for (double factor : {1e-4, 1e-6}) {
+// A secondary suspension of 70 N/m (1e-4 of the ICE 3's; undamped) carries the body's weight
+// but none of its inertia: the body bounces at 0.009 Hz and stays where it is for the whole
+// crossing, so each bogie is pressed by a constant m_c g / 2 (the spring's force changes by
+// 70 N/m × 1 mm). The beam must respond as to the two bogies alone, each a half car pressed
+// by that force at its centre. The nominal car (700 kN/m, 40 kN s/m) is the check that this can
+// fail: its body's inertia moves the contact forces by 850–920 N and the mid-span acceleration
+// by 2 % of its peak.
+TEST(RailcarInteraction, RailcarWithDecoupledBodyCarriesItAsDeadLoad) {
   Car soft;
-  soft.secondary_stiffness *= factor;
+  soft.secondary_stiffness *= 1e-4;
   soft.secondary_damping = 0.0;
-  const VbiRun r = run_case(beam_case(20) + railcar_vehicle(soft) + railcar_probes());
-  const VbiRun h = run_case(beam_case(20) + bogies_as_half_cars(soft), press_half_cars);
-  const VbiRun n = run_case(beam_case(20) + railcar_vehicle(Car{}) + railcar_probes());
-  Car stiff_secondary;
-  stiff_secondary.secondary_stiffness *= 10;
-  const VbiRun n10 = run_case(beam_case(20) + railcar_vehicle(stiff_secondary) + railcar_probes());
-  fmt::print("factor {}: soft {:.2f} s, half cars {:.2f} s\n", factor, r.seconds, h.seconds);
-  const auto w = r.history.probe("midspan"), wh = h.history.probe("midspan"), wn = n.history.probe("midspan");
-  std::size_t k = 0;
-  const double d = max_difference(w, wh, &k);
-  fmt::print("dw/peak soft {:.3e} (t {:.3f}) nominal {:.3e} 10x secondary {:.3e}\n", d / peak(wh), r.history.times()[k], max_difference(wn, wh) / peak(wh),
-             max_difference(n10.history.probe("midspan"), wh) / peak(wh));
-  const auto a = r.history.probe("midspan_acc"), ah = h.history.probe("midspan_acc"), an = n.history.probe("midspan_acc");
-  fmt::print("da/peak soft {:.3e} nominal {:.3e}\n", max_difference(a, ah) / peak(ah), max_difference(an, ah) / peak(ah));
-  for (int j = 1; j <= 4; ++j) {
-    const auto N = r.history.probe(fmt::format("N{}", j)), Nh = h.history.probe(fmt::format("N{}", j)),
-               Nn = n.history.probe(fmt::format("N{}", j));
-    fmt::print("N{}: N0 {:.6e} {:.6e}, dyn peak {:.4e}, soft {:.3e} N, nominal {:.3e} N\n", j, N[0], Nh[0], peak(minus(Nh, Car{}.axle_load())),
-               max_difference(N, Nh), max_difference(Nn, Nh));
-  }
+  const VbiRun car = run_case(beam_case(20) + railcar_vehicle(soft) + railcar_probes());
+  const VbiRun bogies = run_case(beam_case(20) + bogies_as_half_cars(soft), press_half_cars);
+  const VbiRun nominal = run_case(beam_case(20) + railcar_vehicle(Car{}) + railcar_probes());
+
+  const auto w = bogies.history.probe("midspan"), a = bogies.history.probe("midspan_acc");
+  // Measured: 4e-7 (deflection) and 3e-4 (acceleration) of the peaks, the nominal car 6.6e-3
+  // and 2.0e-2; the tolerances sit between, well above the integration's (rtol 1e-7) noise.
+  EXPECT_LT(relative_to_peak(car.history.probe("midspan"), w), 1e-4);
+  EXPECT_LT(relative_to_peak(car.history.probe("midspan_acc"), a), 3e-3);
+  EXPECT_GT(relative_to_peak(nominal.history.probe("midspan_acc"), a), 1e-2);
+  for (int j = 0; j < 4; ++j) {
+    const std::vector<double> N = bogies.contact(j), Nc = car.contact(j), Nn = nominal.contact(j);
+    ASSERT_FALSE(N.empty());
+    EXPECT_NEAR(N.front(), soft.axle_load(), 1e-9 * soft.axle_load()) << "static load, wheelset" << j + 1;
+    EXPECT_NEAR(Nc.front(), soft.axle_load(), 1e-9 * soft.axle_load()) << "static load, wheelset" << j + 1;
+    // Measured: 0.8–1.2 N of a dynamic part of 3.8–5.7 kN; the nominal car 850–920 N.
+    EXPECT_LT(max_difference(Nc, N), 20.0) << "wheelset" << j + 1;
+    EXPECT_GT(max_difference(Nn, N), 500.0) << "wheelset" << j + 1;
   }
 }
 
