@@ -22,7 +22,7 @@
 // bogie from the body, by horizontal links at the centres' common height, so that no pitch drags
 // a body along x: its linearisation is the textbook model (tests/vehicle/builders_test.cpp).
 //
-// Run time (release): about 4 s, most of it vbi's six runs.
+// Run time (release): 4–6 s, nearly all of it vbi's seven runs.
 
 #include <gtest/gtest.h>
 
@@ -494,7 +494,7 @@ TEST(RailcarInteraction, RailcarCrossingSimplySupportedBeamMatchesIndependentMod
     ASSERT_FALSE(Nv.empty());
     // The static wheel load at rest on the approach: the lever rule, to rounding.
     EXPECT_NEAR(Nv.front(), car.axle_load(), 1e-9 * car.axle_load()) << "wheelset" << j + 1;
-    // Measured: 11–16 N of a dynamic part of 3.8–5.6 kN (0.3 %).
+    // Measured: 11–16 N of a dynamic part of 3.9–5.2 kN (0.3 %).
     EXPECT_LT(max_difference(Nv, N), 1e-2 * dynamic_amplitude(N, car.axle_load())) << "wheelset" << j + 1;
   }
   RecordProperty("deflection_error", fmt::format("{:.2e}", dw));
@@ -509,7 +509,7 @@ TEST(RailcarInteraction, RailcarCrossingSimplySupportedBeamMatchesIndependentMod
 // (m_b + m_c/2) s²/4, since the body's half rides on the bogie centre and does not pitch with it)
 // its kinetic energy is that of four independent masses m_w + m_b/2 + m_c/4 at the axles, exactly:
 // the beam then sees four moving masses on their contact springs. With the real pitch inertias it
-// does not (measured: 1.4 % in deflection).
+// does not (measured: 1.4 % in deflection, 16 % in mid-span acceleration).
 //
 // The contact springs carry a damper (1e6 N s/m, 13 % of critical for an axle's share of the
 // car): undamped, each axle's bounce on its contact spring (40 Hz) rings after every entry and
@@ -539,7 +539,7 @@ TEST(RailcarInteraction, RailcarWithStiffSuspensionEqualsItsAxlesAsMovingMasses)
     const std::vector<double> N = masses.contact(j), Nc = car.contact(j);
     ASSERT_FALSE(N.empty());
     EXPECT_NEAR(Nc.front(), N.front(), 1e-9 * axle_load) << "static load, wheelset" << j + 1;
-    // Measured: 2.7 % of the dynamic part (8.8 kN).
+    // Measured: 2.1–2.7 % of the dynamic parts (8.3–10 kN).
     EXPECT_LT(max_difference(Nc, N), 5e-2 * dynamic_amplitude(N, axle_load)) << "wheelset" << j + 1;
   }
 
