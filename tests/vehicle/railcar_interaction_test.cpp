@@ -287,7 +287,8 @@ x = "10 m"
 
 /// Every wheel's keys: the linear contact spring, with `damping` (N s/m) in parallel.
 std::string wheel_keys(double damping) {
-  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\ndamping = \"{:.17g} N s/m\"\n",
+  return fmt::format("radius = \"0.46 m\"\ncontact = \"linear\"\nstiffness = \"{:.17g} N/m\"\n"
+                     "damping = \"{:.17g} N s/m\"\n",
                      contact_stiffness, damping);
 }
 
@@ -319,8 +320,8 @@ secondary_damping = "{:.17g} N s/m"
 std::string railcar_probes() {
   std::string text = "[[probes]]\nname = \"body_acc\"\nquantity = \"ay\"\nvehicle = \"coach\"\nbody = \"body\"\n";
   for (int j = 1; j <= 4; ++j) {
-    text += fmt::format("[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"coach\"\nwheel = \"wheelset{}\"\n",
-                        j, j);
+    text += fmt::format(
+        "[[probes]]\nname = \"N{}\"\nquantity = \"contact_force\"\nvehicle = \"coach\"\nwheel = \"wheelset{}\"\n", j, j);
   }
   return text;
 }
@@ -444,11 +445,12 @@ void press_half_cars(CaseSpec& spec) {
     v.model.forces.applied_forces.push_back({"body_weight", 0, mbd::Vec2::Zero(), mbd::Vec2(0.0, -per_bogie)});
     for (mbd::SpringDamperActuator& s : v.model.forces.springs) {
       const double extra = (per_axle / 2) / s.stiffness_N_per_m;
-      if (s.name.ends_with("_top")) s.free_length_m += extra;        // in compression
-      if (s.name.ends_with("_bottom")) s.free_length_m -= extra;     // in tension
+      if (s.name.ends_with("_top")) s.free_length_m += extra;     // in compression
+      if (s.name.ends_with("_bottom")) s.free_length_m -= extra;  // in tension
     }
     for (std::size_t b = 0; b < v.model.bodies.size(); ++b) {
-      v.initial.q[mbd::coordinate_index(static_cast<mbd::BodyIndex>(b), mbd::Coordinate::Y)] -= per_axle / contact_stiffness;
+      const auto y = mbd::coordinate_index(static_cast<mbd::BodyIndex>(b), mbd::Coordinate::Y);
+      v.initial.q[y] -= per_axle / contact_stiffness;
     }
   }
 }
