@@ -15,7 +15,7 @@
 // the 20 m deck of cases/rail_ss_20m.toml (EI = 8.0e10 N m², 25 t/m, f₁ = 7.02 Hz) at 300 km/h.
 // The wheels roll on a linear contact spring of 1e9 N/m (the tangent stiffness of a Hertz
 // wheel of that load is 1.4e9 N/m; a rail pad is softer). The car starts in static equilibrium
-// on the rigid approach, its leading axle 0.5 m before the bridge: vbi's static start then
+// on the rigid approach, its leading axle 0.52 m before the bridge: vbi's static start then
 // leaves the beam undeformed and every spring at its static load (gravity is balanced; the
 // beam's own weight is not in its deflection), and so starts the reference, whose coordinates
 // are deviations from that state, zero at t = 0. vbi hangs each wheelset from its bogie, and each
@@ -68,7 +68,12 @@ struct Beam {
 };
 
 constexpr double speed = 300.0 / 3.6;  // m/s
-constexpr double lead_start = -0.5;    // m, the leading axle at t = 0
+// m, the leading axle at t = 0. Not -0.5 m: the leading axles would then leave the deck at
+// 0.246 s and 0.276 s, on samples of the history, where the contact damper's force jumps (the
+// deck's end slope times v times c), and a sample takes the value before or after the exit by
+// the rounding of the located exit: two models that agree to 2 % everywhere else differed by
+// 28 % of the dynamic part there.
+constexpr double lead_start = -0.52;
 constexpr double contact_stiffness = 1e9;
 constexpr double t_end = 0.55;     // s: the last axle leaves at 0.485 s
 constexpr double interval = 1e-3;  // s, the history's sampling
