@@ -190,7 +190,7 @@ void CoupledRunImpl::advance() {
   }
   integrator_.weighted_local_errors(step_errors_);
   if (step_errors_.allFinite()) error_energy_ += step_errors_.cwiseAbs2();
-  sample_history(t_now);
+  sample_history(t_now, result != AdvanceResult::ReachedOutput);
   refine_extremes(t_now);
   const std::optional<Discontinuity> restart = restart_after(result, t_now);
   if (restart && t_now < t_end_) integrator_.reinit(t_now, y_next_, *restart);
@@ -199,14 +199,25 @@ void CoupledRunImpl::advance() {
   report_progress(t_now);
 }
 
-void CoupledRunImpl::sample_history(double t_now) {
-  // History samples inside this step, from the integrator's interpolant.
+void CoupledRunImpl::sample_history(double t_now, bool ends_at_event) {
+  // History samples inside this step, from the integrator's interpolant. A step cut at an event
+  // or a stop time also takes the samples within 1e-6 of an output interval after it: a wheel on
+  // a node at a sampled instant, its crossing located 1e-10 s early, would otherwise be sampled
+  // in the restart's first step, a tiny one whose interpolant's derivative carries the step's
+  // Newton error times 1/h (and f at the restart state the interpolated state's error in the
+  // stiff modes): 5 % of the peak deck acceleration on a 40-element deck. Nothing moves
+  // measurably in 1e-6 of an interval.
   auto output_time = [&](long k) { return std::min(t_end_, static_cast<double>(k) * control_.output_interval_s); };
-  while (output_index_ >= 0 && output_time(output_index_) <= t_now * (1 + 1e-15) &&
+  const double reach = ends_at_event ? std::max(t_now * (1 + 1e-15), t_now + 1e-6 * control_.output_interval_s)
+                                     : t_now * (1 + 1e-15);
+  while (output_index_ >= 0 && output_time(output_index_) <= reach &&
          output_time(output_index_) > t_prev_) {
     const double to = output_time(output_index_);
-    integrator_.dense_output(to, 0, y_sample_);
-    integrator_.dense_output(to, 1, rate_sample_);
+    // Past the step's end (within the reach) the interpolant is read at the end: the integrator
+    // may not extrapolate (CVODE at a stop time).
+    const double at = to <= t_now * (1 + 1e-15) ? to : t_now;
+    integrator_.dense_output(at, 0, y_sample_);
+    integrator_.dense_output(at, 1, rate_sample_);
     emit(to, y_sample_, rate_sample_);
     if (to >= t_end_) {
       output_index_ = -1;

@@ -66,7 +66,7 @@ class CoupledRunImpl {
   void advance();
   void emit(double t, const Vector& state, const Vector& rate);
   void track(double t, const Vector& state, const Vector& rate);
-  void sample_history(double t_now);
+  void sample_history(double t_now, bool ends_at_event);
   void refine_extremes(double t_now);
   // The restart protocol after the step; returns whether the integrator must re-initialise.
   /// After a step: the restart it needs (events, stops, a repacked state), if any.
