@@ -1,8 +1,9 @@
 // The interaction model of a [rail] check (interaction_trains; docs/rail.md, "The interaction
-// model"): each real train of the case crosses at every speed of the check's grid as multibody
-// vehicles coupled to the deck, and the same train crosses as its static axle loads (moving
-// forces, exact method) without and with Δζ, so that the report sets what the interaction gives
-// beside what the code's additional damping assumes.
+// model"): each real train of the case crosses at every speed of the check's grid as its cars
+// coupled to the deck (the modal model, vbi/simulate/modal_train.hpp, or the multibody vehicles
+// of vbi run), and the same train crosses as its static axle loads (moving forces, exact method)
+// without and with Δζ, so that the report sets what the interaction gives beside what the code's
+// additional damping assumes.
 
 #include "rail_interaction.hpp"
 
@@ -37,7 +38,7 @@ std::vector<double> wheel_x(const std::vector<VehicleSpec>& cars) {
   return x;
 }
 
-/// The case of a vehicle run of train `i` at `speed` on the check's bridge.
+/// interaction_model = "multibody": the case of a vehicle run of train `i` at `speed` on the check's bridge.
 CaseSpec interaction_case(const RailSetup& s, std::size_t i, double speed) {
   const RailInteractionSetup& train = s.interaction.at(i);
   CaseSpec c;
@@ -104,7 +105,7 @@ namespace detail {
 
 void setup_rail_interaction(RailSetup& s, int counted) {
   const RailCheckSpec& r = *s.spec.rail;
-  // The beams: the vehicle runs and the moving loads "without Δζ" on Table 6.6's ζ (or
+  // The beams: the interaction runs and the moving loads "without Δζ" on Table 6.6's ζ (or
   // [beam.damping]'s), the moving loads "with Δζ" on ζ + Δζ.
   if (r.bridge_type) {
     BeamDescription d = s.spec.beam;
