@@ -90,22 +90,23 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
   const auto& ind = partition_.independent;
   const auto& dep = partition_.dependent;
   if (a.mass.size() != n) a.mass = mass_diagonal(model_);
+  // Phi_q and Phi_d's factor of the velocity solve, when it was at this configuration and time.
+  const bool current = jacobian_current_ && t == t_last_;
   if (!a.valid || a.t != t) {
     a.reduced = false;
     if (m > 0) {
-      // Phi_q of the velocity solve when it was at this configuration and time.
-      if (!(jacobian_current_ && t == t_last_)) {
+      if (!current) {
         a.phi_q.resize(m, n);
         constraint_jacobian(model_, state_.q, t, a.phi_q);
       }
       a.gamma.resize(m);
       acceleration_rhs(model_, state_.q, state_.qd, t, a.gamma);
-      a.reduced = static_cast<Eigen::Index>(dep.size()) == m && factor_reduced(t);
+      a.reduced = factor_reduced(t);  // the partition has m dependent coordinates (validate)
     } else {
       a.reduced = true;  // N q'' = Q
     }
     if (!a.reduced) {
-      const Eigen::MatrixXd& phi_q = jacobian_current_ && t == t_last_ ? work_.jacobian : a.phi_q;
+      const Eigen::MatrixXd& phi_q = current ? work_.jacobian : a.phi_q;
       a.kkt.setZero(n + m, n + m);
       a.rhs.resize(n + m);
       a.kkt.topLeftCorner(n, n).diagonal() = a.mass;
@@ -160,7 +161,7 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
     const Eigen::Index d = dep[static_cast<std::size_t>(k)];
     a.residual_d[k] = a.force[d] - a.mass[d] * qdd_[d];
   }
-  if (jacobian_current_ && t == t_last_) {
+  if (current) {
     lambda_ = work_.lu.transpose().solve(a.residual_d);
   } else {
     lambda_ = a.phi_d.transpose().solve(a.residual_d);

@@ -9,6 +9,7 @@
 #include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/static_response.hpp"
+#include "beam_modes_through.hpp"
 
 namespace vbi {
 
@@ -108,6 +109,17 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
   const bool correct = reduction_.enabled && reduction_.static_correction;
   SpdSolver stiffness_solver;
   if (correct) stiffness_solver.factor(beam.stiffness());
+  // A nodal beam's acceleration probes with a cut-off share one set of modes, through the highest.
+  std::optional<BeamModes> nodal_modes;
+  if (!reduction_.enabled) {
+    double highest = 0.0;
+    for (const Probe& p : probes) {
+      if (p.quantity == ProbeQuantity::Acceleration) highest = std::max(highest, p.cutoff_Hz);
+    }
+    ModeOptions options;
+    options.count = 16;
+    if (highest > 0.0) nodal_modes = simulate_detail::beam_modes_through(beam, highest, options);
+  }
   for (const Probe& p : probes) {
     int row = -1;
     int derivative = 0;
@@ -128,7 +140,9 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
     f->derivative = derivative;
     const Eigen::VectorXd n = active_shape_row(beam, p.x_m, row);
     f->on_displacement = reduction_.enabled ? Eigen::VectorXd(phi_.transpose() * n) : n;
-    if (p.quantity == ProbeQuantity::Acceleration && p.cutoff_Hz > 0.0) filter_to_cutoff(*f, n, p.cutoff_Hz);
+    if (p.quantity == ProbeQuantity::Acceleration && p.cutoff_Hz > 0.0) {
+      filter_to_cutoff(*f, n, p.cutoff_Hz, nodal_modes ? &*nodal_modes : nullptr);
+    }
     if (correct && derivative == 0) {
       // Residual flexibility of the truncated modes seen by this probe.
       Eigen::VectorXd r = stiffness_solver.solve(n);
@@ -144,7 +158,8 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
 // inclusive rule). Modal beam: the kept modes above it drop out of the functional. Nodal beam:
 // the functional becomes nᵀ Φ_c Φ_cᵀ M over the vertical modes Φ_c within the cut-off
 // (M-orthonormal), so that it reads the modal part of v̇ = M⁻¹(P − Cv − Kd) that they carry.
-void BeamDynamics::filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz) const {
+void BeamDynamics::filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz,
+                                    const BeamModes* nodal_modes) const {
   f.modes_counted = 0;
   if (reduction_.enabled) {
     for (int j = 0; j < n_; ++j) {
@@ -157,15 +172,7 @@ void BeamDynamics::filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n
     }
     return;
   }
-  ModeOptions options;
-  options.count = std::min(beam_.active_dof_count(), 16);
-  BeamModes modes;
-  for (;;) {
-    modes = compute_beam_modes(beam_, options);
-    const auto fs = modes.frequencies_Hz();
-    if ((!fs.empty() && !mode_within_cutoff(fs.back(), cutoff_Hz)) || options.count >= beam_.active_dof_count()) break;
-    options.count = std::min(beam_.active_dof_count(), 2 * options.count);
-  }
+  const BeamModes& modes = *nodal_modes;
   const auto fs = modes.frequencies_Hz();
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(n.size());
   for (std::size_t i = 0; i < fs.size(); ++i) {

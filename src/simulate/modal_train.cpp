@@ -16,6 +16,7 @@
 #include "vbi/beam/mode_cutoff.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/spd_solver.hpp"
+#include "beam_modes_through.hpp"
 
 namespace vbi {
 
@@ -163,20 +164,14 @@ void ModalTrainModel::Impl::build_modes(double keep_Hz) {
   const int n_active = beam.active_dof_count();
   ModeOptions options;
   options.dense_limit = std::max(options.dense_limit, std::min(n_active, 4000));
-  options.count = std::min(n_active, 32);
-  BeamModes modes;
+  options.count = 32;
+  const BeamModes modes = simulate_detail::beam_modes_through(beam, keep_Hz, options);
+  const auto computed_Hz = modes.frequencies_Hz();
   std::vector<int> keep;
-  for (;;) {
-    modes = compute_beam_modes(beam, options);
-    const auto f = modes.frequencies_Hz();
-    keep.clear();
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (modes.kind[i] == BeamModeKind::Vertical && (keep.empty() || mode_within_cutoff(f[i], keep_Hz))) {
-        keep.push_back(static_cast<int>(i));
-      }
+  for (std::size_t i = 0; i < computed_Hz.size(); ++i) {
+    if (modes.kind[i] == BeamModeKind::Vertical && (keep.empty() || mode_within_cutoff(computed_Hz[i], keep_Hz))) {
+      keep.push_back(static_cast<int>(i));
     }
-    if (options.count >= n_active || (!f.empty() && !mode_within_cutoff(f.back(), keep_Hz))) break;
-    options.count = std::min(n_active, 2 * options.count);
   }
   const auto n = static_cast<Eigen::Index>(keep.size());
   phi.resize(n_active, n);

@@ -127,9 +127,8 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
     const Eigen::Index nz = 2 * v.ni;
     const auto wheels = static_cast<Eigen::Index>(v.wheels.size());
     const auto on_beam = nw.on_beam.begin() + static_cast<std::ptrdiff_t>(v.first_wheel);
-    const bool same_contacts = std::equal(blk.on_beam.begin(), blk.on_beam.end(), on_beam, on_beam + wheels) &&
-                               static_cast<Eigen::Index>(blk.on_beam.size()) == wheels;
-    if (rebuild || blk.nz != nz || blk.A.rows() != nz || !same_contacts) {
+    const bool same_contacts = std::equal(blk.on_beam.begin(), blk.on_beam.end(), on_beam, on_beam + wheels);
+    if (rebuild || blk.A.rows() != nz || !same_contacts) {
       blk.z0 = v.offset - 2 * n_;
       blk.nz = nz;
       blk.w0 = static_cast<Eigen::Index>(v.first_wheel);

@@ -28,6 +28,8 @@
 
 namespace vbi {
 
+struct BeamModes;
+
 /// A force on the beam at x: along the beam (+x) and vertical (up +), in N.
 struct BeamPointLoad {
   double x_m = 0.0;
@@ -132,7 +134,9 @@ class BeamDynamics {
  private:
   struct ProbeFunctional;
   void compute_scales(double load_scale_N);
-  void filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz) const;
+  /// `nodal_modes`: a nodal beam's modes through the highest cut-off of its probes.
+  void filter_to_cutoff(ProbeFunctional& f, const Eigen::VectorXd& n, double cutoff_Hz,
+                        const BeamModes* nodal_modes) const;
   /// N_w(x)·a (or ∂N_w/∂x·a, or N_u(x)·a) for a vector a on the active FE DOFs.
   [[nodiscard]] double active_dot(double x, int row, const Eigen::VectorXd& active) const;
 
