@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "lu_solve.hpp"
+
 namespace vbi::mbd {
 namespace {
 
@@ -101,7 +103,8 @@ NewtonReport solve_dependent_positions(const Model& model, const Partition& part
                       t, work.lu.rank(), m, describe(model, partition)),
           t, inf_norm(work.residual));
     }
-    work.step = work.lu.solve(-work.residual);
+    work.step = -work.residual;
+    detail::lu_solve_in_place(work.lu, work.step, work.product);
     for (std::size_t k = 0; k < partition.dependent.size(); ++k) {
       q[partition.dependent[k]] += work.step[static_cast<Eigen::Index>(k)];
     }
@@ -138,7 +141,8 @@ void solve_dependent_velocities(const Model& model, const Partition& partition, 
                                            t, describe(model, partition)),
                                t, 0.0);
   }
-  work.step = work.lu.solve(work.rhs);
+  work.step = work.rhs;
+  detail::lu_solve_in_place(work.lu, work.step, work.product);
   scatter(work.step, partition.dependent, qd);
 }
 

@@ -1,12 +1,14 @@
 #include "vbi/mbd/partitioned_dynamics.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "vbi/mbd/dynamics.hpp"
 #include "vbi/mbd/generalized_force.hpp"
 #include "vbi/mbd/kinematics.hpp"
+#include "lu_solve.hpp"
 
 namespace vbi::mbd {
 
@@ -52,6 +54,14 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
   return report;
 }
 
+double PartitionedDynamics::dependent_pivot_ratio(double t) const {
+  if (!jacobian_current_ || t != t_last_) return std::numeric_limits<double>::quiet_NaN();
+  if (constraint_count(model_) == 0) return 1.0;
+  const auto pivots = work_.lu.matrixLU().diagonal().cwiseAbs();
+  const double largest = pivots.maxCoeff();
+  return largest > 0.0 ? pivots.minCoeff() / largest : 0.0;
+}
+
 // B = [I; −D], D = Φ_d⁻¹ Φ_i, c = [0; Φ_d⁻¹ γ]; the reduced mass matrix Bᵀ N B = N_i + Dᵀ N_d D.
 // False when it is not positive definite (the augmented LU then takes over).
 bool PartitionedDynamics::factor_reduced(double t) {
@@ -65,8 +75,11 @@ bool PartitionedDynamics::factor_reduced(double t) {
   a.phi_i.resize(m, ni);
   for (Eigen::Index j = 0; j < ni; ++j) a.phi_i.col(j) = phi_q.col(ind[static_cast<std::size_t>(j)]);
   if (current) {
-    a.D = work_.lu.solve(a.phi_i);  // the velocity solve's factor of Φ_d at this (q, t)
-    a.c_d = work_.lu.solve(a.gamma);
+    // the velocity solve's factor of Φ_d at this (q, t)
+    a.D = a.phi_i;
+    detail::lu_solve_in_place(work_.lu, a.D, a.work_matrix);
+    a.c_d = a.gamma;
+    detail::lu_solve_in_place(work_.lu, a.c_d, a.work_vector);
   } else {
     Eigen::MatrixXd phi_d(m, m);
     for (Eigen::Index j = 0; j < m; ++j) phi_d.col(j) = phi_q.col(dep[static_cast<std::size_t>(j)]);
@@ -162,7 +175,8 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
     a.residual_d[k] = a.force[d] - a.mass[d] * qdd_[d];
   }
   if (current) {
-    lambda_ = work_.lu.transpose().solve(a.residual_d);
+    lambda_ = a.residual_d;
+    detail::lu_transpose_solve_in_place(work_.lu, lambda_, a.work_vector);
   } else {
     lambda_ = a.phi_d.transpose().solve(a.residual_d);
   }

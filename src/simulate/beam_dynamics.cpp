@@ -293,15 +293,26 @@ void BeamDynamics::shape_at(double x, Shape& s, bool generalized) const {
 }
 
 void BeamDynamics::internal_force(const ConstVectorRef& d, const ConstVectorRef& v, Eigen::VectorXd& f) const {
+  // (written into f without temporaries: this is every right-hand side's beam part)
+  f.resize(n_);
   if (reduction_.enabled) {
-    f = -omega2_.cwiseProduct(d) - modal_damping_ * v;
+    f.noalias() = modal_damping_ * v;
+    f += omega2_.cwiseProduct(d);
   } else {
-    f = -(beam_.stiffness() * d) - beam_.damping() * v;
+    f.noalias() = beam_.stiffness() * d;
+    f.noalias() += beam_.damping() * v;
   }
+  f = -f;
 }
 
-void BeamDynamics::apply_inverse_mass(Eigen::Ref<Eigen::VectorXd> f) const {
-  if (!reduction_.enabled) f = mass_solver_.solve(f);
+void BeamDynamics::apply_inverse_mass(Eigen::Ref<Eigen::VectorXd> f, Eigen::VectorXd* work) const {
+  if (reduction_.enabled) return;
+  if (mass_solver_.dense && work != nullptr) {
+    work->noalias() = mass_solver_.inverse * f;
+    f = *work;
+    return;
+  }
+  f = mass_solver_.solve(f);
 }
 
 Eigen::VectorXd BeamDynamics::solve_stiffness(const Eigen::VectorXd& f) const {
@@ -344,12 +355,20 @@ void BeamDynamics::NewtonBlock::prepare(double gamma) {
 }
 
 void BeamDynamics::NewtonBlock::solve(VectorRef b_d, VectorRef b_v) const {
-  Eigen::VectorXd x2;
+  Eigen::VectorXd& x2 = x_;
+  Eigen::VectorXd& r = r_;
   if (beam_.reduction_.enabled) {
-    x2 = modal_.solve(b_v - gamma_ * beam_.omega2_.cwiseProduct(b_d));
+    r = b_v - gamma_ * beam_.omega2_.cwiseProduct(b_d);
+    x2 = modal_.solve(r);
   } else {
-    const Eigen::VectorXd r = beam_.beam_.mass() * b_v - gamma_ * (beam_.beam_.stiffness() * b_d);
-    x2 = dense_ ? Eigen::VectorXd(dense_llt_.solve(r)) : nodal_.solve(r);
+    r.noalias() = beam_.beam_.mass() * b_v;
+    r.noalias() -= gamma_ * (beam_.beam_.stiffness() * b_d);
+    if (dense_) {
+      x2 = r;
+      dense_llt_.solveInPlace(x2);
+    } else {
+      x2 = nodal_.solve(r);
+    }
   }
   b_d += gamma_ * x2;
   b_v = x2;

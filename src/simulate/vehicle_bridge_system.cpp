@@ -168,7 +168,10 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
   if (ydot.size() != size_) ydot.resize(size_);
   const auto d = y.head(n_);
   const auto dv = y.segment(n_, n_);
-  evaluate_contacts(t, y);
+  // The configurations and contact values of an ensure_contacts() at this (t, y) stand (the
+  // root functions' evaluation at an accepted step, before its probes ask for accelerations).
+  const bool contacts_current = contacts_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_;
+  if (!contacts_current) evaluate_contacts(t, y);
   if (!rigid_wheels_.empty() && !static_phase_) solve_rigid_contacts(t, d, dv);
   for (const auto& vp : vehicles_) accelerate(*vp, t, ydot.segment(vp->offset, 2 * vp->ni));
   if (n_ > 0) {
@@ -180,7 +183,7 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
         if (c.on_beam) BeamDynamics::add_point_load(shapes_[vp->first_wheel + i], -c.tangential_N, -c.normal_N, work_force_);
       }
     }
-    beam_->apply_inverse_mass(work_force_);
+    beam_->apply_inverse_mass(work_force_, &work_mass_);
     ydot.segment(n_, n_) = work_force_;
   }
   cached_t_ = t;
@@ -336,10 +339,13 @@ bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
   ensure_contacts(t, y);  // the root functions have seen the accepted state: usually a cache hit
   for (auto& vp : vehicles_) {
     Vehicle& v = *vp;
-    const mbd::PartitionCheck check =
-        mbd::check_partition(v.model, v.dynamics->q(), t, v.dynamics->partition(), v.dynamics->max_newton_iterations(),
-                             false, v.repartition, v.rank_threshold);
+    const int iterations = v.dynamics->max_newton_iterations();
     v.dynamics->reset_newton_monitor();
+    // The usual step: the factor of the velocity solve at this configuration shows the current
+    // partition healthy, and the full check (three rank-revealing factorisations) cannot switch.
+    if (mbd::partition_healthy(v.dynamics->dependent_pivot_ratio(t), iterations, v.repartition)) continue;
+    const mbd::PartitionCheck check = mbd::check_partition(v.model, v.dynamics->q(), t, v.dynamics->partition(),
+                                                           iterations, false, v.repartition, v.rank_threshold);
     if (!check.change) continue;
     v.dynamics->set_partition(check.best);
     y.segment(v.offset, 2 * v.ni) = pack(v);

@@ -80,7 +80,7 @@ struct VehicleBridgeSystem::Newton {
   Eigen::PartialPivLU<Eigen::MatrixXd> schur;  // of I − G P (2W × 2W)
   std::vector<BeamDynamics::Shape> shapes;
   std::vector<bool> on_beam;
-  Eigen::VectorXd s0, rhs, phi, surface, yz;
+  Eigen::VectorXd s0, rhs, phi, surface, yz, dv;
 };
 
 namespace vehicle_detail {

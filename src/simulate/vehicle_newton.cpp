@@ -220,9 +220,9 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
     xz.noalias() += nw.gamma * (blk.E * nw.surface.segment(4 * blk.w0, 4 * blk.nw));
   }
   if (beam_ && W > 0) {
-    const Eigen::VectorXd dv = nw.H * nw.phi;
-    b.segment(n_, n_) += dv;
-    b.head(n_) += nw.gamma * dv;
+    nw.dv.noalias() = nw.H * nw.phi;
+    b.segment(n_, n_) += nw.dv;
+    b.head(n_) += nw.gamma * nw.dv;
   }
 }
 

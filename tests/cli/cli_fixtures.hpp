@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -87,9 +88,13 @@ inline std::map<std::string, std::vector<double>> read_history(const fs::path& f
 
 inline std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "/cases/" + name; }
 
-/// An empty directory under the system's temporary directory.
+/// A path that does not exist yet (a directory or a file to make), in a folder of this test
+/// process under the system's temporary directory: two test processes (ctest -j, or two
+/// checkouts on one machine) never share one.
 inline fs::path fresh(const std::string& prefix, const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / (prefix + name);
+  const fs::path folder = fs::temp_directory_path() / ("v" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  const fs::path dir = folder / (prefix + name);
   fs::remove_all(dir);
   return dir;
 }

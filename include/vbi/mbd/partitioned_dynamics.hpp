@@ -65,6 +65,11 @@ class PartitionedDynamics {
   [[nodiscard]] const Eigen::VectorXd& qdd() const { return qdd_; }
   [[nodiscard]] const Eigen::VectorXd& lambda() const { return lambda_; }
 
+  /// The dependent block's pivot ratio (partition.hpp's pivot_ratio) at the configuration of the
+  /// last solve_configuration, from the velocity solve's factor, when that solve was at time t;
+  /// NaN otherwise.
+  [[nodiscard]] double dependent_pivot_ratio(double t) const;
+
   /// Largest Newton iteration count since the last reset (the "slow convergence" signal).
   [[nodiscard]] int max_newton_iterations() const { return max_newton_iterations_; }
   void reset_newton_monitor() { max_newton_iterations_ = 0; }
@@ -91,6 +96,8 @@ class PartitionedDynamics {
     Eigen::FullPivLU<Eigen::MatrixXd> phi_d;  // when the velocity solve's factor is stale
     Eigen::LLT<Eigen::MatrixXd> llt;
     Eigen::VectorXd gamma, c_d, force, reduced_rhs, residual_d;
+    Eigen::MatrixXd work_matrix;  // the in-place solves' work arrays
+    Eigen::VectorXd work_vector;
   };
   bool factor_reduced(double t);
   Augmented augmented_;

@@ -78,6 +78,15 @@ struct PartitionCheck {
   double relative_pivot_ratio = 1.0;
   Partition best;
 };
+/// True when check_partition(...) with newton_failed = false cannot switch, decided from the
+/// current dependent block's pivot ratio alone (pivot_ratio of the current partition at the
+/// configuration; NaN when unknown): the best partition's ratio is at most 1, so the relative
+/// ratio is at least the current one, and a Newton solve that was not slow leaves the
+/// ill-conditioning rule as the only reason to switch.
+[[nodiscard]] inline bool partition_healthy(double current_pivot_ratio, int newton_iterations,
+                                            const RepartitionPolicy& policy) {
+  return newton_iterations <= policy.max_newton_iterations && current_pivot_ratio >= policy.min_relative_pivot_ratio;
+}
 [[nodiscard]] PartitionCheck check_partition(const Model& model, const ConstVecRef& q, double t,
                                              const Partition& current, int newton_iterations, bool newton_failed,
                                              const RepartitionPolicy& policy, double rank_threshold);

@@ -91,8 +91,9 @@ class BeamDynamics {
   [[nodiscard]] std::string coordinate_name(Eigen::Index k) const;
   /// f = −K d − C v in generalized coordinates (f is resized).
   void internal_force(const ConstVectorRef& d, const ConstVectorRef& v, Eigen::VectorXd& f) const;
-  /// f ← M⁻¹ f (nodal); nothing for a modal beam (M = I).
-  void apply_inverse_mass(Eigen::Ref<Eigen::VectorXd> f) const;
+  /// f ← M⁻¹ f (nodal); nothing for a modal beam (M = I). `work`: the caller's scratch vector
+  /// (no allocation on a small beam's dense inverse).
+  void apply_inverse_mass(Eigen::Ref<Eigen::VectorXd> f, Eigen::VectorXd* work = nullptr) const;
   /// Adds the generalized load of a point force described by `s` (from shape_at).
   static void add_point_load(const Shape& s, double fx_N, double fy_N, VectorRef f) {
     if (fy_N != 0.0) s.axpy(fy_N, s.w, s.mw, f);
@@ -180,6 +181,7 @@ class BeamDynamics {
     Eigen::LLT<Eigen::MatrixXd> dense_llt_;
     bool dense_ = false;
     Eigen::PartialPivLU<Eigen::MatrixXd> modal_;
+    mutable Eigen::VectorXd x_, r_;  // solve()'s work vectors
   };
 
  private:
