@@ -336,7 +336,9 @@ suspension_stiffness = "1595 kN/m"
 wheel_mass = "0.1 kg"
 
 )" + by_hand.substr(to);
-  const CaseSpec a = load_case(path), b = load_case_from_string(built, "built.toml");
+  // The paper's Adams method at rtol 1e-7 (the bound below is derived for it).
+  const std::vector<std::string> adams{"integrator.method=\"adams\"", "integrator.rtol=1e-7", "integrator.atol=1e-7"};
+  const CaseSpec a = load_case(path, adams), b = load_case_from_string(built, "built.toml", adams);
   const BeamModel beam_a = BeamModel::build(a.beam), beam_b = BeamModel::build(b.beam);
   const RunSummary ra = run_vehicle_simulation(make_vehicle_simulation(a, beam_a), nullptr);
   const RunSummary rb = run_vehicle_simulation(make_vehicle_simulation(b, beam_b), nullptr);

@@ -18,6 +18,8 @@ namespace {
 const std::string kRough = case_path("yang_yau_1997.toml") +
                            " --set 'profile.kind=\"iso8608\"' --set 'profile.class=\"A\"'"
                            " --set 'profile.min_wavelength=\"1 m\"' --set 'profile.max_wavelength=\"50 m\"'";
+// The paper's Adams method at the case's former tolerance, for bounds derived from it.
+const std::string kAdams = " --set integrator.method=adams --set integrator.rtol=1e-7 --set integrator.atol=1e-7";
 
 std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
   std::vector<std::vector<std::string>> rows;
@@ -51,7 +53,7 @@ TEST(ProfileCli, TheSameSeedGivesTheSameRunBitForBitAndAnotherSeedAnother) {
 // the run over it gives the same mid-span peak. The profile starts 2 m behind the wheel (which
 // then starts on it, on a slope), so that the two splines' different end conditions (natural
 // for a file, zero slope for a random profile) lie where no wheel runs; what is left is the
-// integrator's error at rtol 1e-7 on two runs over the same surface (measured 5e-9 relative).
+// integrator's error (Adams at rtol 1e-7) on two runs over the same surface (measured 5e-9 relative).
 TEST(ProfileCli, AWrittenProfileReadBackAsAFileIsTheSameProfileAndTheSameRun) {
   const fs::path gen = fresh("vbi_profile_", "generated"), back = fresh("vbi_profile_", "read_back");
   const std::string rough = kRough + " --set 'profile.from=\"-2 m\"'";
@@ -59,7 +61,7 @@ TEST(ProfileCli, AWrittenProfileReadBackAsAFileIsTheSameProfileAndTheSameRun) {
   ASSERT_EQ(made.exit_code, 0) << made.output;
   EXPECT_NE(made.output.find("rms"), std::string::npos) << made.output;
   const std::string file_case = case_path("yang_yau_1997.toml") + " --set 'profile.kind=\"file\"' --set 'profile.file=\"" +
-                                (gen / "profile.csv").string() + "\"'";
+                                (gen / "profile.csv").string() + "\"'" + kAdams;
   ASSERT_EQ(run_vbi("profile " + file_case + " -q -o " + back.string()).exit_code, 0);
   const auto p = csv_rows(gen / "profile.csv"), q = csv_rows(back / "profile.csv");
   ASSERT_EQ(p.size(), q.size());
@@ -78,7 +80,7 @@ TEST(ProfileCli, AWrittenProfileReadBackAsAFileIsTheSameProfileAndTheSameRun) {
   ASSERT_EQ(psd[0], (std::vector<std::string>{"n_cycles_per_m", "wavelength_m", "psd_m3", "target_psd_m3"}));
 
   const fs::path run_gen = fresh("vbi_profile_", "run_generated"), run_back = fresh("vbi_profile_", "run_read_back");
-  ASSERT_EQ(run_vbi("run " + rough + " -q -o " + run_gen.string()).exit_code, 0);
+  ASSERT_EQ(run_vbi("run " + rough + kAdams + " -q -o " + run_gen.string()).exit_code, 0);
   ASSERT_EQ(run_vbi("run " + file_case + " -q -o " + run_back.string()).exit_code, 0);
   const double a = number_at(read_json(run_gen / "summary.json"), "/probes/midspan/abs_max");
   const double b = number_at(read_json(run_back / "summary.json"), "/probes/midspan/abs_max");

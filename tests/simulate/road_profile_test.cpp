@@ -143,11 +143,12 @@ TEST(RoadProfile, HertzMassOverABumpFollowsItsGeometry) {
 // wheel is held on the road, so the axle moves as z_a = r(v t) and the sprung mass is the
 // base-excited oscillator M z̈ = −k (z − r(v t)) exactly (the axle's and wheel's 0.1 kg ride the
 // road and load only it). Reference: that oscillator, integrated at rtol 1e-11. What differs is
-// the run's own error (Adams at rtol 1e-7 over ~800 steps: measured 1.8e-7 and 2.8e-7 of the
+// the run's own error (the case run with Adams at rtol 1e-7 over ~800 steps: measured 1.8e-7 and 2.8e-7 of the
 // peaks), asserted at 1e-5; the wheel is held on the road by the Baumgarte-stabilised
 // constraint (measured 5e-9 m off), asserted at 1e-6 of the bump's height.
 TEST(RoadProfile, SprungMassOnARigidWheelOverABumpIsTheBaseExcitedOscillator) {
-  const CaseSpec spec = load_case(case_path("yang_yau_1997.toml"), {"output.interval=\"1 ms\""});
+  const CaseSpec spec = load_case(case_path("yang_yau_1997.toml"), {"output.interval=\"1 ms\"", "integrator.method=\"adams\"",
+                                                                    "integrator.rtol=1e-7", "integrator.atol=1e-7"});
   const BeamModel beam = BeamModel::build(spec.beam);
   VehicleSimulationSpec sim = make_vehicle_simulation(spec, beam);
   sim.rigid_bridge = true;

@@ -172,7 +172,7 @@ void run_benchmark(bool rigid_wheel, double tolerance) {
 }
 
 // The shipped benchmark case, cases/yang_yau_1997.toml, as vbi run reads it (a modal beam with
-// the static correction, the rigid wheel, Adams): the maxima while the mass is on the bridge
+// the static correction, the rigid wheel, the generalised-α method): the maxima while the mass is on the bridge
 // (0 ≤ t ≤ L/v, sampled every 1 ms in both solutions) against the independent modal solution
 // above with 40 modes at rtol 1e-11, whose maxima are converged to ~1/41⁴ = 4e-7 (deflection)
 // and ~1e-6 (acceleration, from w_c). The bounds: mid-span within 2e-4 and the mass's
@@ -219,17 +219,18 @@ void shipped_case_against_the_reference(const std::vector<std::string>& override
   EXPECT_NEAR(a, a_ref, 2e-3 * a_ref);
 }
 
+// As shipped: the generalised-α method (second order, its step set by accuracy) with the dense
+// Jacobian its rigid wheel takes by default, at rtol = atol = 1e-5 (at 3e-5 the acceleration is
+// 2.4e-3 off; at 1e-5 measured 1e-4, in about half the steps of Adams).
 TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolution) {
-  shipped_case_against_the_reference({}, "shipped, Adams");
+  shipped_case_against_the_reference({}, "shipped, alpha rtol 1e-5");
 }
 
-// The generalised-α method (second order, its step set by accuracy) on the same case, with the
-// dense Jacobian its rigid wheel needs: within the same bounds at rtol = atol = 1e-5 (at 3e-5
-// the acceleration is 2.4e-3 off; at 1e-5 measured 1e-4, in about half the steps of Adams).
-TEST(YangYauBenchmark, AlphaMethodOnTheShippedCaseMeetsTheSameBounds) {
-  shipped_case_against_the_reference({"integrator.method=\"alpha\"", "integrator.linear=\"dense\"",
-                                      "integrator.rtol=1e-5", "integrator.atol=1e-5"},
-                                     "alpha, rtol 1e-5");
+// The paper's Adams predictor-corrector, one --set away, at rtol = atol = 1e-7 (the case's
+// settings before alpha): within the same bounds (measured 9e-5 and 8e-4).
+TEST(YangYauBenchmark, AdamsMethodOnTheShippedCaseMeetsTheSameBounds) {
+  shipped_case_against_the_reference({"integrator.method=\"adams\"", "integrator.rtol=1e-7", "integrator.atol=1e-7"},
+                                     "Adams, rtol 1e-7");
 }
 
 }  // namespace
