@@ -86,14 +86,16 @@ NewtonReport solve_dependent_positions(const Model& model, const Partition& part
   const Eigen::Index m = constraint_count(model);
   if (m == 0) return {};
   work.residual.resize(m);
-  constraint_residual(model, q, t, work.residual);
   work.jacobian.resize(m, coordinate_count(model));
+  work.time_derivative.resize(m);
+  // Φ, Φ_q (this iterate's step) and Φ_t in one pass: at the solution the last two are the
+  // velocity equation's.
+  constraint_terms(model, q, t, work.residual, work.jacobian, work.time_derivative);
   int iterations = 0;
   while (!(inf_norm(work.residual) <= options.tolerance)) {
     if (iterations == options.max_iterations || !work.residual.allFinite()) {
       fail_to_converge(model, "solve_dependent_positions", t, work.residual, iterations, options);
     }
-    constraint_jacobian(model, q, t, work.jacobian);
     columns(work.jacobian, partition.dependent, work.dependent_block);
     work.lu.compute(work.dependent_block);
     if (!work.lu.isInvertible()) {
@@ -108,7 +110,7 @@ NewtonReport solve_dependent_positions(const Model& model, const Partition& part
     for (std::size_t k = 0; k < partition.dependent.size(); ++k) {
       q[partition.dependent[k]] += work.step[static_cast<Eigen::Index>(k)];
     }
-    constraint_residual(model, q, t, work.residual);
+    constraint_terms(model, q, t, work.residual, work.jacobian, work.time_derivative);
     ++iterations;
   }
   return {iterations, inf_norm(work.residual)};
@@ -121,16 +123,19 @@ void solve_dependent_velocities(const Model& model, const Partition& partition, 
 }
 
 void solve_dependent_velocities(const Model& model, const Partition& partition, double t, const ConstVecRef& q,
-                                VecRef qd, ConstraintWorkspace& work) {
+                                VecRef qd, ConstraintWorkspace& work, bool terms_current) {
   check_coordinate_size(model, qd, "qd", "solve_dependent_velocities");
   const Eigen::Index m = constraint_count(model);
   if (m == 0) return;
-  work.jacobian.resize(m, coordinate_count(model));
-  constraint_jacobian(model, q, t, work.jacobian);
+  if (!terms_current) {
+    work.jacobian.resize(m, coordinate_count(model));
+    constraint_jacobian(model, q, t, work.jacobian);
+    work.time_derivative.resize(m);
+    constraint_time_derivative(model, q, t, work.time_derivative);
+  }
   work.rates = qd;  // the independent rates only
   for (Eigen::Index k : partition.dependent) work.rates[k] = 0.0;
-  work.rhs.resize(m);
-  constraint_time_derivative(model, q, t, work.rhs);
+  work.rhs = work.time_derivative;
   work.product.noalias() = work.jacobian * work.rates;
   work.rhs = -(work.rhs + work.product);
   columns(work.jacobian, partition.dependent, work.dependent_block);

@@ -5,6 +5,7 @@
 
 #include "vbi/mbd/kinematics.hpp"
 
+#include <array>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -22,6 +23,31 @@ struct PointKin {
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();  // A(phi)
 };
 
+// A(phi) of each body, computed on first use within one pass over the constraints (a body's
+// points are met several times; sin and cos were a tenth of a vehicle run). Bodies beyond the
+// fixed capacity are rotated point by point.
+class Rotations {
+ public:
+  [[nodiscard]] const Eigen::Matrix2d& of(BodyIndex body, double phi) {
+    if (body >= kCapacity) {
+      spare_ = rotation(phi);
+      return spare_;
+    }
+    const auto b = static_cast<std::size_t>(body);
+    if (!known_[b]) {
+      matrices_[b] = rotation(phi);
+      known_[b] = true;
+    }
+    return matrices_[b];
+  }
+
+ private:
+  static constexpr BodyIndex kCapacity = 32;
+  std::array<Eigen::Matrix2d, kCapacity> matrices_;
+  std::array<bool, kCapacity> known_{};
+  Eigen::Matrix2d spare_;
+};
+
 // What to evaluate; null pointers are skipped. qd is needed only for gamma.
 struct Sink {
   const ConstVecRef& q;
@@ -31,6 +57,7 @@ struct Sink {
   MatRef* jac;
   VecRef* phi_t;
   VecRef* gamma;
+  Rotations* rotations = nullptr;  // set by evaluate_all
 };
 
 PointKin point_kin(const Sink& s, BodyIndex body, const Vec2& point) {
@@ -42,7 +69,7 @@ PointKin point_kin(const Sink& s, BodyIndex body, const Vec2& point) {
   }
   const Eigen::Index k = coordinate_index(body, Coordinate::X);
   p.phi = s.q[k + 2];
-  p.rotation = rotation(p.phi);
+  p.rotation = s.rotations != nullptr ? s.rotations->of(body, p.phi) : rotation(p.phi);
   p.u = p.rotation * point;
   p.pos = Vec2(s.q[k], s.q[k + 1]) + p.u;
   if (s.qd != nullptr) {
@@ -152,7 +179,9 @@ void evaluate(const RelativeAngleConstraint& c, const Sink& s, Eigen::Index row)
   if (s.gamma) (*s.gamma)[row] = 0.0;  // linear in q: no velocity terms
 }
 
-void evaluate_all(const Model& model, const Sink& s) {
+void evaluate_all(const Model& model, Sink s) {
+  Rotations rotations;
+  s.rotations = &rotations;
   Eigen::Index row = 0;
   for (const auto& c : model.constraints) {
     std::visit([&](const auto& e) { evaluate(e, s, row); }, c);
@@ -197,6 +226,19 @@ void constraint_time_derivative(const Model& model, const ConstVecRef& q, double
   check_coordinate_size(model, q, "q", "constraint_time_derivative");
   check_rows(model, phi_t.size(), "phi_t", "constraint_time_derivative");
   evaluate_all(model, Sink{q, nullptr, t, nullptr, nullptr, &phi_t, nullptr});
+}
+
+void constraint_terms(const Model& model, const ConstVecRef& q, double t, VecRef phi, MatRef phi_q, VecRef phi_t) {
+  check_coordinate_size(model, q, "q", "constraint_terms");
+  check_rows(model, phi.size(), "phi", "constraint_terms");
+  check_rows(model, phi_q.rows(), "phi_q", "constraint_terms");
+  check_rows(model, phi_t.size(), "phi_t", "constraint_terms");
+  if (phi_q.cols() != coordinate_count(model)) {
+    throw ModelError(fmt::format("constraint_terms: phi_q has {} columns, the model has {} coordinates", phi_q.cols(),
+                                 coordinate_count(model)));
+  }
+  phi_q.setZero();
+  evaluate_all(model, Sink{q, nullptr, t, &phi, &phi_q, &phi_t, nullptr});
 }
 
 void acceleration_rhs(const Model& model, const ConstVecRef& q, const ConstVecRef& qd, double t, VecRef gamma) {

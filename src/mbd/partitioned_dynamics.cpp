@@ -49,7 +49,7 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
   t_last_ = t;
   scatter(qdi, partition_.independent, state_.qd);
   has_last_ = true;
-  solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_);
+  solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_, /*terms_current=*/true);
   jacobian_current_ = true;
   return report;
 }

@@ -89,6 +89,16 @@ TEST_P(ConstraintDerivatives, AnalyticJacobianTimeDerivativeAndGammaMatchFiniteD
     const Eigen::VectorXd gamma_fd = -(velocity_term(h) - velocity_term(-h)) / (2 * h);
     // gamma is quadratic in q' (|q'| <= 1.5): the same bound times ~|q'|^2 -> 1e-7.
     EXPECT_LT((acceleration_rhs(model, q, qd, t) - gamma_fd).lpNorm<Eigen::Infinity>(), 10 * tolerance);
+
+    // The configuration solve's one pass (constraint_terms, each body rotated once) gives the
+    // three separate calls' numbers exactly: the same operations on the same values.
+    const Eigen::Index m = constraint_count(model);
+    Eigen::VectorXd phi(m), phi_t(m);
+    Eigen::MatrixXd phi_q = Eigen::MatrixXd::Constant(m, n, 7.0);  // overwritten in full
+    constraint_terms(model, q, t, phi, phi_q, phi_t);
+    EXPECT_EQ(phi, constraint_residual(model, q, t));
+    EXPECT_EQ(phi_q, jac);
+    EXPECT_EQ(phi_t, constraint_time_derivative(model, q, t));
   }
 }
 

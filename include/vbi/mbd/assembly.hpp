@@ -55,21 +55,25 @@ ProjectionReport project_initial_conditions(const Model& model, double t, State&
 /// holds Phi_q at the q and t it was given.
 struct ConstraintWorkspace {
   Eigen::MatrixXd jacobian, dependent_block;
-  Eigen::VectorXd residual, rates, product, rhs, step;
+  Eigen::VectorXd residual, rates, product, rhs, step, time_derivative;
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
 };
 
 /// Solves Phi = 0 for the dependent entries of q in place (step 5). Commits q only on success.
 NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
                                        const NewtonOptions& options);
-/// The same, with the caller's work arrays; q holds the last iterate when it throws.
+/// The same, with the caller's work arrays; q holds the last iterate when it throws. On return
+/// work.jacobian and work.time_derivative hold Φ_q and Φ_t at the solution (q, t).
 NewtonReport solve_dependent_positions(const Model& model, const Partition& partition, double t, VecRef q,
                                        const NewtonOptions& options, ConstraintWorkspace& work);
 
 /// Overwrites the dependent entries of qd from the velocity equation, at a q with Phi(q) = 0.
 void solve_dependent_velocities(const Model& model, const Partition& partition, double t,
                                 const ConstVecRef& q, VecRef qd);
+/// `terms_current`: work.jacobian and work.time_derivative already hold Φ_q and Φ_t at (q, t)
+/// (solve_dependent_positions just left them there).
 void solve_dependent_velocities(const Model& model, const Partition& partition, double t,
-                                const ConstVecRef& q, VecRef qd, ConstraintWorkspace& work);
+                                const ConstVecRef& q, VecRef qd, ConstraintWorkspace& work,
+                                bool terms_current = false);
 
 }  // namespace vbi::mbd

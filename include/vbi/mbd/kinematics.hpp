@@ -24,6 +24,10 @@ void constraint_residual(const Model& model, const ConstVecRef& q, double t, Vec
 /// Overwrites all of phi_q (m x n).
 void constraint_jacobian(const Model& model, const ConstVecRef& q, double t, MatRef phi_q);
 void constraint_time_derivative(const Model& model, const ConstVecRef& q, double t, VecRef phi_t);
+/// Φ, all of Φ_q and Φ_t at (q, t) in one pass over the constraints: the configuration solve
+/// needs the three at every Newton iterate (the last one's Φ_q and Φ_t are the velocity
+/// equation's). The same numbers as the three calls above.
+void constraint_terms(const Model& model, const ConstVecRef& q, double t, VecRef phi, MatRef phi_q, VecRef phi_t);
 void acceleration_rhs(const Model& model, const ConstVecRef& q, const ConstVecRef& qd, double t,
                       VecRef gamma);
 
