@@ -347,6 +347,9 @@ void BeamDynamics::NewtonBlock::prepare(double gamma) {
     dense_a_ = dense_m_ + gamma * dense_c_ + (gamma * gamma) * dense_k_;
     dense_llt_.compute(dense_a_);
     if (dense_llt_.info() != Eigen::Success) throw NotPositiveDefinite("beam matrix is not positive definite");
+    // Lᵀ kept column-major: its solve then runs down columns as L's does (through the LLT's
+    // row-major view of Lᵀ it took twice as long, a tenth of a vehicle run).
+    dense_u_ = dense_llt_.matrixU();
   } else {
     const BeamModel& m = beam_.beam_;
     const Eigen::SparseMatrix<double> a = m.mass() + gamma * m.damping() + (gamma * gamma) * m.stiffness();
@@ -365,7 +368,8 @@ void BeamDynamics::NewtonBlock::solve(VectorRef b_d, VectorRef b_v) const {
     r.noalias() -= gamma_ * (beam_.beam_.stiffness() * b_d);
     if (dense_) {
       x2 = r;
-      dense_llt_.solveInPlace(x2);
+      dense_llt_.matrixL().solveInPlace(x2);
+      dense_u_.triangularView<Eigen::Upper>().solveInPlace(x2);
     } else {
       x2 = nodal_.solve(r);
     }

@@ -480,6 +480,21 @@ double VehicleBridgeSystem::body_probe(std::size_t k, const MechanismProbe& prob
   using Q = MechanismQuantity;
   const Q q = probe.quantity;
   const bool kinematic = q == Q::X || q == Q::Y || q == Q::Phi || q == Q::Vx || q == Q::Vy || q == Q::Omega;
+  // An independent coordinate of the body's centre (or its angle), or its rate, is an entry of
+  // y itself: the configuration solve would copy it (the extremes' refinement asks for rates at
+  // interpolated states, each a configuration solve otherwise).
+  if (kinematic && (probe.point_m.isZero() || q == Q::Phi || q == Q::Omega)) {
+    const bool rate = q == Q::Vx || q == Q::Vy || q == Q::Omega;
+    const mbd::Coordinate c = q == Q::X || q == Q::Vx ? mbd::Coordinate::X
+                              : q == Q::Y || q == Q::Vy ? mbd::Coordinate::Y
+                                                        : mbd::Coordinate::Phi;
+    const Vehicle& v = *vehicles_.at(k);
+    const Eigen::Index index = mbd::coordinate_index(probe.body, c);
+    const auto& independent = v.dynamics->partition().independent;
+    for (std::size_t j = 0; j < independent.size(); ++j) {
+      if (independent[j] == index) return y[v.offset + (rate ? v.ni : 0) + static_cast<Eigen::Index>(j)];
+    }
+  }
   if (kinematic) {
     ensure_contacts(t, y);  // (qdd and lambda below are then stale, and not read)
   } else {
