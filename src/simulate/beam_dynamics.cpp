@@ -26,6 +26,10 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 constexpr int dense_limit = 150;  // nodal beams up to this many DOFs use a dense Cholesky factor
+// The Newton block M + γC + γ²K is solved once or twice a step: beyond ~60 DOFs CHOLMOD's banded
+// factor beats two dense triangular solves (the 3-span vehicle case at 16 elements a span, 141
+// DOFs: 77 -> 46 µs a step; at 8 elements, 69 DOFs, the same).
+constexpr int newton_dense_limit = 60;
 
 Eigen::VectorXd active_shape_row(const BeamModel& beam, double x, int row) {
   Eigen::VectorXd v = Eigen::VectorXd::Zero(beam.active_dof_count());
@@ -336,7 +340,7 @@ void BeamDynamics::NewtonBlock::prepare(double gamma) {
     Eigen::MatrixXd a = gamma * beam_.modal_damping_;
     a.diagonal() += Eigen::VectorXd::Ones(beam_.n_) + gamma * gamma * beam_.omega2_;
     modal_.compute(a);
-  } else if (beam_.n_ <= dense_limit) {
+  } else if (beam_.n_ <= newton_dense_limit) {
     const BeamModel& m = beam_.beam_;
     if (!dense_) {
       dense_m_ = Eigen::MatrixXd(m.mass());
