@@ -135,9 +135,8 @@ void solve_dependent_velocities(const Model& model, const Partition& partition, 
   }
   work.rates = qd;  // the independent rates only
   for (Eigen::Index k : partition.dependent) work.rates[k] = 0.0;
-  work.rhs = work.time_derivative;
   work.product.noalias() = work.jacobian * work.rates;
-  work.rhs = -(work.rhs + work.product);
+  work.rhs = -(work.time_derivative + work.product);
   columns(work.jacobian, partition.dependent, work.dependent_block);
   work.lu.compute(work.dependent_block);
   if (!work.lu.isInvertible()) {

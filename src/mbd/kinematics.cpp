@@ -196,6 +196,14 @@ void check_rows(const Model& model, Eigen::Index rows, const char* what, const c
   }
 }
 
+void check_jacobian_shape(const Model& model, const MatRef& phi_q, const char* where) {
+  check_rows(model, phi_q.rows(), "phi_q", where);
+  if (phi_q.cols() != coordinate_count(model)) {
+    throw ModelError(fmt::format("{}: phi_q has {} columns, the model has {} coordinates", where, phi_q.cols(),
+                                 coordinate_count(model)));
+  }
+}
+
 }  // namespace
 
 void check_coordinate_size(const Model& model, const ConstVecRef& v, const char* what, const char* where) {
@@ -213,11 +221,7 @@ void constraint_residual(const Model& model, const ConstVecRef& q, double t, Vec
 
 void constraint_jacobian(const Model& model, const ConstVecRef& q, double t, MatRef phi_q) {
   check_coordinate_size(model, q, "q", "constraint_jacobian");
-  check_rows(model, phi_q.rows(), "phi_q", "constraint_jacobian");
-  if (phi_q.cols() != coordinate_count(model)) {
-    throw ModelError(fmt::format("constraint_jacobian: phi_q has {} columns, the model has {} coordinates",
-                                 phi_q.cols(), coordinate_count(model)));
-  }
+  check_jacobian_shape(model, phi_q, "constraint_jacobian");
   phi_q.setZero();
   evaluate_all(model, Sink{q, nullptr, t, nullptr, &phi_q, nullptr, nullptr});
 }
@@ -231,12 +235,8 @@ void constraint_time_derivative(const Model& model, const ConstVecRef& q, double
 void constraint_terms(const Model& model, const ConstVecRef& q, double t, VecRef phi, MatRef phi_q, VecRef phi_t) {
   check_coordinate_size(model, q, "q", "constraint_terms");
   check_rows(model, phi.size(), "phi", "constraint_terms");
-  check_rows(model, phi_q.rows(), "phi_q", "constraint_terms");
+  check_jacobian_shape(model, phi_q, "constraint_terms");
   check_rows(model, phi_t.size(), "phi_t", "constraint_terms");
-  if (phi_q.cols() != coordinate_count(model)) {
-    throw ModelError(fmt::format("constraint_terms: phi_q has {} columns, the model has {} coordinates", phi_q.cols(),
-                                 coordinate_count(model)));
-  }
   phi_q.setZero();
   evaluate_all(model, Sink{q, nullptr, t, &phi, &phi_q, &phi_t, nullptr});
 }

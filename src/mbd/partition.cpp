@@ -53,8 +53,12 @@ double pivot_ratio(const Eigen::Ref<const Eigen::MatrixXd>& phi_q, const std::ve
   if (m == 0) return 1.0;
   Eigen::MatrixXd block(m, m);
   for (Eigen::Index k = 0; k < m; ++k) block.col(k) = phi_q.col(columns[static_cast<std::size_t>(k)]);
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(block);
-  const Eigen::VectorXd pivots = lu.matrixLU().diagonal().cwiseAbs();
+  return pivot_ratio(Eigen::FullPivLU<Eigen::MatrixXd>(block));
+}
+
+double pivot_ratio(const Eigen::FullPivLU<Eigen::MatrixXd>& block) {
+  if (block.rows() == 0) return 1.0;
+  const auto pivots = block.matrixLU().diagonal().cwiseAbs();
   const double largest = pivots.maxCoeff();
   return largest > 0.0 ? pivots.minCoeff() / largest : 0.0;
 }

@@ -57,9 +57,7 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
 double PartitionedDynamics::dependent_pivot_ratio(double t) const {
   if (!jacobian_current_ || t != t_last_) return std::numeric_limits<double>::quiet_NaN();
   if (constraint_count(model_) == 0) return 1.0;
-  const auto pivots = work_.lu.matrixLU().diagonal().cwiseAbs();
-  const double largest = pivots.maxCoeff();
-  return largest > 0.0 ? pivots.minCoeff() / largest : 0.0;
+  return pivot_ratio(work_.lu);
 }
 
 // B = [I; −D], D = Φ_d⁻¹ Φ_i, c = [0; Φ_d⁻¹ γ]; the reduced mass matrix Bᵀ N B = N_i + Dᵀ N_d D.

@@ -170,8 +170,7 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
   const auto dv = y.segment(n_, n_);
   // The configurations and contact values of an ensure_contacts() at this (t, y) stand (the
   // root functions' evaluation at an accepted step, before its probes ask for accelerations).
-  const bool contacts_current = contacts_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_;
-  if (!contacts_current) evaluate_contacts(t, y);
+  if (!(contacts_valid_ && cached_at(t, y))) evaluate_contacts(t, y);
   if (!rigid_wheels_.empty() && !static_phase_) solve_rigid_contacts(t, d, dv);
   for (const auto& vp : vehicles_) accelerate(*vp, t, ydot.segment(vp->offset, 2 * vp->ni));
   if (n_ > 0) {
@@ -193,13 +192,13 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
 }
 
 void VehicleBridgeSystem::ensure(double t, const Vector& y) const {
-  if (cache_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
+  if (cache_valid_ && cached_at(t, y)) return;
   evaluate(t, y, nullptr);
 }
 
 void VehicleBridgeSystem::ensure_contacts(double t, const Vector& y) const {
   // (a full evaluation sets contacts_valid_ too)
-  if (contacts_valid_ && t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_) return;
+  if (contacts_valid_ && cached_at(t, y)) return;
   if (!rigid_wheels_.empty()) {
     evaluate(t, y, nullptr);
     return;

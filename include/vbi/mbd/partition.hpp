@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "vbi/mbd/kinematics.hpp"
 
 namespace vbi::mbd {
@@ -42,6 +44,8 @@ inline constexpr double default_rank_threshold = 1e-10;
 /// rho of the square block of phi_q formed by the given columns (0 when singular).
 [[nodiscard]] double pivot_ratio(const Eigen::Ref<const Eigen::MatrixXd>& phi_q,
                                  const std::vector<Eigen::Index>& columns);
+/// rho of a block already factored by full pivoting (its pivots' smallest over largest).
+[[nodiscard]] double pivot_ratio(const Eigen::FullPivLU<Eigen::MatrixXd>& block);
 
 /// Throws ModelError unless the lists are disjoint, cover 0..n-1 and dependent has m entries.
 void validate(const Model& model, const Partition& partition);

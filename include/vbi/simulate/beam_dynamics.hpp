@@ -174,9 +174,10 @@ class BeamDynamics {
     const BeamDynamics& beam_;
     double gamma_ = 0.0;
     Factor nodal_;
-    // Small nodal beams: M, C, K as dense matrices (made on the first prepare) and the
-    // Cholesky factor of M + γC + γ²K, refactored at every new γ without the inverse that
-    // Factor keeps (a γ lives a few steps; the inverse would cost three factorisations).
+    // Small nodal beams (up to 60 DOFs; CHOLMOD beyond): M, C, K as dense matrices (made on
+    // the first prepare) and the Cholesky factor of M + γC + γ²K, refactored at every new γ
+    // without the inverse that Factor keeps (a γ lives a few steps; the inverse would cost
+    // three factorisations).
     Eigen::MatrixXd dense_m_, dense_c_, dense_k_, dense_a_, dense_u_;
     Eigen::LLT<Eigen::MatrixXd> dense_llt_;
     bool dense_ = false;

@@ -148,6 +148,10 @@ class VehicleBridgeSystem final : public CoupledSystem {
   // and no beam forces; with rigid wheels, whose forces come from the coupled solve, it is ensure()).
   void ensure(double t, const Vector& y) const;
   void ensure_contacts(double t, const Vector& y) const;
+  /// The workspaces' evaluation (full or contacts only, see the flags) was at this (t, y).
+  [[nodiscard]] bool cached_at(double t, const ConstVectorRef& y) const {
+    return t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_;
+  }
   void invalidate_cache() const {
     cache_valid_ = false;
     contacts_valid_ = false;
