@@ -10,7 +10,6 @@
 
 #include <fmt/format.h>
 
-#include "vbi/mbd/kinematics.hpp"
 
 namespace vbi {
 
@@ -31,8 +30,11 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
   Eigen::Index offset = 2 * n_;
   vehicles_.reserve(spec_.vehicles.size());
   for (const VehicleSpec& vs : spec_.vehicles) {
-    vehicles_.push_back(build_vehicle(vs, offset));
+    vehicles_.push_back(build_vehicle_model(vs));
+    offsets_.push_back(offset);
+    first_wheels_.push_back(wheel_count_);
     offset += 2 * vehicles_.back().ni;
+    wheel_count_ += vs.wheels.size();
   }
   size_ = offset;
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
@@ -55,54 +57,15 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
   set_probe_infos();
 }
 
-VehicleModel VehicleBridgeModel::build_vehicle(const VehicleSpec& vs, Eigen::Index offset) {
-  VehicleModel v;
-  v.name = vs.name;
-  v.model = vs.model;
-  v.wheels = vs.wheels;
-  v.first_wheel = wheel_count_;
-  wheel_count_ += vs.wheels.size();
-  v.static_start = vs.static_start;
-  v.newton = vs.newton;
-  v.repartition = vs.repartition;
-  v.rank_threshold = vs.rank_threshold;
-  for (const WheelSpec& w : v.wheels) {
-    if (w.traction != WheelTraction::Locked) continue;
-    const double angle = vs.initial.q[mbd::coordinate_index(w.body, mbd::Coordinate::Phi)] -
-                         vs.initial.q[mbd::coordinate_index(w.mount, mbd::Coordinate::Phi)];
-    v.model.constraints.emplace_back(
-        mbd::RelativeAngleConstraint{w.name + " lock", w.body, mbd::Vec2::Zero(), w.mount, mbd::Vec2::Zero(), angle});
-  }
-  mbd::validate(v.model);
-  v.initial = vs.initial;
-  mbd::check_coordinate_size(v.model, v.initial.q, "initial.q", "VehicleBridgeSystem");
-  v.initial.qd = Eigen::VectorXd::Zero(v.initial.q.size());
-  mbd::project_initial_conditions(v.model, 0.0, v.initial, v.newton);
-  const Eigen::MatrixXd phi_q = mbd::constraint_jacobian(v.model, v.initial.q, 0.0);
-  v.initial_partition = mbd::choose_partition(v.model, phi_q, v.rank_threshold);
-  if (vs.initial_partition) {
-    mbd::validate(v.model, *vs.initial_partition);
-    if (!(mbd::pivot_ratio(phi_q, vs.initial_partition->dependent) > v.rank_threshold)) {
-      throw std::invalid_argument(fmt::format("vehicle '{}': the given initial partition ({}) has a singular "
-                                              "dependent block at t = 0",
-                                              vs.name, mbd::describe(v.model, *vs.initial_partition)));
-    }
-    v.initial_partition = *vs.initial_partition;
-  }
-  v.ni = static_cast<Eigen::Index>(v.initial_partition.independent.size());
-  v.offset = offset;
-  v.rigid_static_N_per_m = vehicle_load(v.model) / static_cast<double>(v.wheels.size()) / rigid_static_overlap_m;
-  return v;
-}
-
 void VehicleBridgeModel::set_tolerance_scales() {
   const double length_scale = beam_ ? beam_->deflection_scale_m() : 1e-3;
   const double rate_scale = length_scale * (beam_ ? beam_->omega1_rad_per_s() : 10.0);
   scales_.resize(size_);
   if (beam_) scales_.head(2 * n_) = beam_->scales();
-  for (const VehicleModel& v : vehicles_) {
-    scales_.segment(v.offset, v.ni).setConstant(length_scale);
-    scales_.segment(v.offset + v.ni, v.ni).setConstant(rate_scale);
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const Eigen::Index ni = vehicles_[k].ni;
+    scales_.segment(offsets_[k], ni).setConstant(length_scale);
+    scales_.segment(offsets_[k] + ni, ni).setConstant(rate_scale);
   }
 }
 

@@ -54,7 +54,9 @@ VehicleBridgeSystem::VehicleBridgeSystem(std::shared_ptr<const VehicleBridgeMode
       rigid_wheels_(model_->rigid_wheels()),
       nodes_(model_->nodes()),
       newton_(std::make_unique<Newton>()) {
-  for (const VehicleModel& vm : model_->vehicles()) vehicles_.push_back(std::make_unique<Vehicle>(vm));
+  for (std::size_t k = 0; k < model_->vehicles().size(); ++k) {
+    vehicles_.push_back(std::make_unique<Vehicle>(model_->vehicles()[k], model_->offset(k), model_->first_wheel(k)));
+  }
   if (beam_) newton_->beam = std::make_unique<BeamDynamics::NewtonBlock>(*beam_);
   shapes_.resize(wheel_count_);
   work_force_.resize(n_);
@@ -82,23 +84,11 @@ std::vector<double> VehicleBridgeSystem::modal_frequencies_Hz() const {
 
 // ---- one evaluation -------------------------------------------------------------------------
 
-void VehicleBridgeSystem::configure(Vehicle& v, double t, const ConstVectorRef& z) const {
-  v.dynamics->solve_configuration(t, z.head(v.ni), z.tail(v.ni));
-}
+void VehicleBridgeSystem::configure(Vehicle& v, double t, const ConstVectorRef& z) const { v.configure(t, z); }
 
 void VehicleBridgeSystem::kinematics(Vehicle& v) const {
-  const Eigen::VectorXd& q = v.dynamics->q();
-  const Eigen::VectorXd& qd = v.dynamics->qd();
-  for (std::size_t i = 0; i < v.wheels.size(); ++i) {
-    const Eigen::Index k = mbd::coordinate_index(v.wheels[i].body, mbd::Coordinate::X);
-    WheelContact& c = v.contact[i];
-    c.x_m = q[k];
-    c.y_m = q[k + 1];
-    c.vx = qd[k];
-    c.vy = qd[k + 1];
-    c.omega = qd[k + 2];
-    c.on_beam = road_.on_deck(c.x_m);
-  }
+  v.read_wheel_centres();
+  for (WheelContact& c : v.contact) c.on_beam = road_.on_deck(c.x_m);
 }
 
 void VehicleBridgeSystem::surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index,
@@ -111,44 +101,11 @@ void VehicleBridgeSystem::surface(const ConstVectorRef& d, const ConstVectorRef&
   c.profile_curvature = s.profile_curvature_per_m;
 }
 
-void VehicleBridgeSystem::contact_forces(Vehicle& v) const {
-  for (std::size_t i = 0; i < v.wheels.size(); ++i) {
-    const WheelSpec& w = v.wheels[i];
-    WheelContact& c = v.contact[i];
-    c.overlap_m = w.radius_m - (c.y_m - c.w);
-    c.overlap_rate = -c.vy + c.w_rate + c.vx * c.slope;
-    c.normal_N = normal_force(w, c.overlap_m, c.overlap_rate, v.rigid_static_N_per_m);
-    c.slip_m_per_s = c.vx + c.omega * w.radius_m - c.u_rate;
-    c.tangential_N = w.traction == WheelTraction::FreeRolling
-                         ? 0.0
-                         : -w.friction_coefficient * c.normal_N * saturate(c.slip_m_per_s / w.slip_velocity_m_per_s);
-  }
-}
+void VehicleBridgeSystem::contact_forces(Vehicle& v) const { v.update_contacts(); }
 
-void VehicleBridgeSystem::accelerate(Vehicle& v, double t, VectorRef zdot) const {
-  contact_loads(v);
-  v.dynamics->solve_accelerations(t, v.external, v.qddi);
-  zdot.head(v.ni) = mbd::gather(v.dynamics->qd(), v.dynamics->partition().independent);
-  zdot.tail(v.ni) = v.qddi;
-}
+void VehicleBridgeSystem::accelerate(Vehicle& v, double t, VectorRef zdot) const { v.accelerate(t, zdot, !static_phase_); }
 
-void VehicleBridgeSystem::contact_loads(Vehicle& v) const {
-  v.external.setZero();
-  for (std::size_t i = 0; i < v.wheels.size(); ++i) {
-    const WheelSpec& w = v.wheels[i];
-    const WheelContact& c = v.contact[i];
-    const Eigen::Index k = mbd::coordinate_index(w.body, mbd::Coordinate::X);
-    // At the contact point (0, −R) from the centre: (T, N) and the moment (−R ŷ) × (T x̂) = R T.
-    v.external[k] += c.tangential_N;
-    v.external[k + 1] += c.normal_N;
-    v.external[k + 2] += w.radius_m * c.tangential_N;
-    if (w.traction == WheelTraction::Torque && !static_phase_) {
-      // A forward drive turns the wheel clockwise (−), the mount the other way.
-      v.external[k + 2] -= w.drive_torque_N_m;
-      v.external[mbd::coordinate_index(w.mount, mbd::Coordinate::Phi)] += w.drive_torque_N_m;
-    }
-  }
-}
+void VehicleBridgeSystem::contact_loads(Vehicle& v) const { v.contact_loads(!static_phase_); }
 
 void VehicleBridgeSystem::evaluate_contacts(double t, const ConstVectorRef& y) const {
   const auto d = y.head(n_);
@@ -220,12 +177,7 @@ void VehicleBridgeSystem::rhs(double t, const ConstVectorRef& y, VectorRef ydot)
   }
 }
 
-Eigen::VectorXd VehicleBridgeSystem::pack(const Vehicle& v) const {
-  Eigen::VectorXd z(2 * v.ni);
-  z.head(v.ni) = mbd::gather(v.dynamics->q(), v.dynamics->partition().independent);
-  z.tail(v.ni) = mbd::gather(v.dynamics->qd(), v.dynamics->partition().independent);
-  return z;
-}
+Eigen::VectorXd VehicleBridgeSystem::pack(const Vehicle& v) const { return v.pack(); }
 
 // ---- events, probes, partition ------------------------------------------------------------
 

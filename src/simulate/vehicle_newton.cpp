@@ -14,85 +14,16 @@ using namespace vehicle_detail;
 
 // ---- Jacobian blocks ------------------------------------------------------------------------
 
-namespace {
-
-// Sets one surface value of a wheel: 0 w, 1 ∂w/∂x, 2 ẇ, 3 u̇.
-double& surface_value(WheelContact& c, int k) {
-  switch (k) {
-    case 0: return c.w;
-    case 1: return c.slope;
-    case 2: return c.w_rate;
-    default: return c.u_rate;
-  }
-}
-
-}  // namespace
-
 void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVectorRef& z, const ConstVectorRef& zdot,
                                            Eigen::MatrixXd& a, Eigen::MatrixXd& bs, Eigen::MatrixXd& cz,
                                            Eigen::MatrixXd& ds) const {
   // At entry the vehicle's workspace holds the evaluation at (t, z) with its surface values.
-  const Eigen::Index nz = 2 * v.ni;
-  const auto nw = static_cast<Eigen::Index>(v.wheels.size());
-  a.resize(nz, nz);
-  bs.setZero(nz, 4 * nw);
-  cz.resize(2 * nw, nz);
-  ds.setZero(2 * nw, 4 * nw);
-  const std::vector<WheelContact> base = v.contact;
-  Eigen::VectorXd f0(2 * nw), f(2 * nw), zd(nz), zp(nz);
-  for (Eigen::Index i = 0; i < nw; ++i) {
-    f0(2 * i) = base[static_cast<std::size_t>(i)].normal_N;
-    f0(2 * i + 1) = base[static_cast<std::size_t>(i)].tangential_N;
-  }
-  auto forces = [&](Eigen::VectorXd& out) {
-    for (Eigen::Index i = 0; i < nw; ++i) {
-      out(2 * i) = v.contact[static_cast<std::size_t>(i)].normal_N;
-      out(2 * i + 1) = v.contact[static_cast<std::size_t>(i)].tangential_N;
-    }
-  };
-  const double length_scale = beam_ ? beam_->deflection_scale_m() : 1e-3;
-  const double rate_scale = length_scale * (beam_ ? beam_->omega1_rad_per_s() : 10.0);
-  // Surface columns first, at the configuration already solved.
-  if (beam_) {
-    for (Eigen::Index i = 0; i < nw; ++i) {
-      const auto wi = static_cast<std::size_t>(i);
-      if (!base[wi].on_beam) continue;
-      const double typical[4] = {length_scale, 1e-4, rate_scale, v.wheels[wi].slip_velocity_m_per_s};
-      for (int k = 0; k < 4; ++k) {
-        double& value = surface_value(v.contact[wi], k);
-        const double sigma = relative_perturbation * std::max(std::abs(value), typical[k]);
-        value += sigma;
-        contact_forces(v);
-        accelerate(v, t, zd);
-        forces(f);
-        bs.col(4 * i + k) = (zd - zdot) / sigma;
-        ds.col(4 * i + k) = (f - f0) / sigma;
-        v.contact[wi] = base[wi];
-      }
-    }
-  }
-  // State columns, with the surface values held (the contact point's motion along the beam,
-  // and along the road's profile, is left out of J).
-  for (Eigen::Index c = 0; c < nz; ++c) {
-    zp = z;
-    const double sigma = relative_perturbation * std::max(std::abs(z(c)), model_->tolerance_scales()(v.offset + c));
-    zp(c) += sigma;
-    configure(v, t, zp);
-    kinematics(v);
-    for (std::size_t i = 0; i < base.size(); ++i) {
-      WheelContact& w = v.contact[i];
-      w.w = base[i].w;
-      w.slope = base[i].slope;
-      w.w_rate = base[i].w_rate;
-      w.u_rate = base[i].u_rate;
-      w.profile_curvature = base[i].profile_curvature;
-    }
-    contact_forces(v);
-    accelerate(v, t, zd);
-    forces(f);
-    a.col(c) = (zd - zdot) / sigma;
-    cz.col(c) = (f - f0) / sigma;
-  }
+  VehicleJacobianScales& scales = newton_->scales;
+  scales.on_deck_columns = beam_ != nullptr;
+  scales.length_m = beam_ ? beam_->deflection_scale_m() : 1e-3;
+  scales.rate_m_per_s = scales.length_m * (beam_ ? beam_->omega1_rad_per_s() : 10.0);
+  scales.state = model_->tolerance_scales().segment(v.offset, 2 * v.ni);
+  v.jacobian(t, z, zdot, scales, !static_phase_, a, bs, cz, ds);
   invalidate_cache();
 }
 

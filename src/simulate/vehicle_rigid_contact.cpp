@@ -202,7 +202,7 @@ void VehicleBridgeSystem::rigid_events(double t, Vector& y, const std::vector<in
     const Vehicle& v = *vehicles_[k];
     const WheelContact& c = v.contact[i];
     const bool pulled =
-        !spec_.moving_mass && impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load(v.model);
+        !spec_.moving_mass && impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load_N(v.model);
     if (pulled || c.normal_N < 0.0) {
       summary.events.push_back({ContactEventKind::LiftOff, t, c.x_m, v.name + "." + v.wheels[i].name});
       lift_off = true;

@@ -233,9 +233,9 @@ void VehicleBridgeSystem::lower_onto_road(Vector& y) {
     Vehicle& v = *vp;
     if (!v.static_start) continue;
     double lowest = std::numeric_limits<double>::infinity();
-    const double weight = vehicle_load(v.model);
+    const double weight = vehicle_load_N(v.model);
     for (const WheelContact& c : v.contact) lowest = std::min(lowest, c.overlap_m);
-    const double want = overlap_for(v.wheels.front(), weight / static_cast<double>(v.wheels.size()));
+    const double want = static_overlap_m(v.wheels.front(), weight / static_cast<double>(v.wheels.size()));
     if (lowest < want) {
       const double drop = want - lowest;
       mbd::State s{v.dynamics->q(), Eigen::VectorXd::Zero(v.dynamics->q().size())};

@@ -30,26 +30,9 @@
 #include "vbi/simulate/coupled_system.hpp"
 #include "vbi/simulate/road.hpp"
 #include "vbi/simulate/vehicle_spec.hpp"
+#include "vbi/vehicle/vehicle_model.hpp"
 
 namespace vbi {
-
-/// One vehicle as the run sees it.
-struct VehicleModel {
-  std::string name;
-  mbd::Model model;  ///< the spec's, plus a relative-angle lock for each locked wheel
-  std::vector<WheelSpec> wheels;
-  std::size_t first_wheel = 0;  ///< global index of wheels[0] (wheels are numbered vehicle by vehicle)
-  bool static_start = true;
-  mbd::NewtonOptions newton;
-  mbd::RepartitionPolicy repartition;
-  double rank_threshold = mbd::default_rank_threshold;
-  mbd::State initial;                ///< the spec's, at rest, projected onto the constraints
-  mbd::Partition initial_partition;  ///< chosen at t = 0 (or the spec's, validated)
-  Eigen::Index ni = 0;               ///< independent coordinates (the degrees of freedom)
-  Eigen::Index offset = 0;           ///< of z = [q_i, q̇_i] in y
-  /// Rigid wheels in the static start: the stiffness of the linear spring that finds the loads.
-  double rigid_static_N_per_m = 0.0;
-};
 
 class VehicleBridgeModel {
  public:
@@ -64,6 +47,10 @@ class VehicleBridgeModel {
   [[nodiscard]] const BeamDynamics* beam() const { return beam_.get(); }
   [[nodiscard]] const Road& road() const { return *road_; }
   [[nodiscard]] const std::vector<VehicleModel>& vehicles() const { return vehicles_; }
+  /// Where vehicle k's z = [q_i, q̇_i] starts in y.
+  [[nodiscard]] Eigen::Index offset(std::size_t k) const { return offsets_.at(k); }
+  /// The global index of vehicle k's first wheel (wheels are numbered vehicle by vehicle).
+  [[nodiscard]] std::size_t first_wheel(std::size_t k) const { return first_wheels_.at(k); }
   [[nodiscard]] int beam_coordinates() const { return n_; }
   [[nodiscard]] Eigen::Index size() const { return size_; }
   [[nodiscard]] std::size_t wheel_count() const { return wheel_count_; }
@@ -81,7 +68,6 @@ class VehicleBridgeModel {
   [[nodiscard]] double total_weight_N() const { return total_weight_N_; }
 
  private:
-  VehicleModel build_vehicle(const VehicleSpec& vs, Eigen::Index offset);
   void set_tolerance_scales();
   void set_probe_infos();
 
@@ -89,6 +75,8 @@ class VehicleBridgeModel {
   std::unique_ptr<BeamDynamics> beam_;
   std::unique_ptr<Road> road_;
   std::vector<VehicleModel> vehicles_;
+  std::vector<Eigen::Index> offsets_;
+  std::vector<std::size_t> first_wheels_;
   int n_ = 0;
   Eigen::Index size_ = 0;
   std::size_t wheel_count_ = 0;

@@ -45,22 +45,9 @@
 #include "vbi/simulate/run.hpp"
 #include "vbi/simulate/vehicle_bridge_model.hpp"
 #include "vbi/simulate/vehicle_spec.hpp"
+#include "vbi/vehicle/wheel_contact.hpp"
 
 namespace vbi {
-
-/// One wheel at one evaluation of the system.
-struct WheelContact {
-  double x_m = 0.0, y_m = 0.0;          ///< centre
-  double vx = 0.0, vy = 0.0, omega = 0.0;
-  bool on_beam = false;  ///< on the deck (its force loads the beam)
-  /// The road under the centre (simulate/road.hpp): height w + r, slope w' + r', the deck's
-  /// ẇ and u̇ at x, and the profile's r''.
-  double w = 0.0, slope = 0.0, w_rate = 0.0, u_rate = 0.0, profile_curvature = 0.0;
-  double overlap_m = 0.0, overlap_rate = 0.0;
-  double normal_N = 0.0;      ///< N, up on the wheel (compression +)
-  double tangential_N = 0.0;  ///< T, along +x on the wheel
-  double slip_m_per_s = 0.0;  ///< contact point velocity relative to the surface
-};
 
 class VehicleBridgeSystem final : public CoupledSystem {
  public:
