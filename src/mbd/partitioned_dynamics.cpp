@@ -75,7 +75,7 @@ bool PartitionedDynamics::factor_reduced(double t) {
   if (current) {
     // the velocity solve's factor of Φ_d at this (q, t)
     a.D = a.phi_i;
-    detail::lu_solve_in_place(work_.lu, a.D, a.work_matrix);
+    detail::lu_solve_columns_in_place(work_.lu, a.D, a.work_matrix);
     a.c_d = a.gamma;
     detail::lu_solve_in_place(work_.lu, a.c_d, a.work_vector);
   } else {
@@ -88,7 +88,9 @@ bool PartitionedDynamics::factor_reduced(double t) {
   }
   a.weighted_D = a.D;  // N_d D
   for (Eigen::Index k = 0; k < m; ++k) a.weighted_D.row(k) *= a.mass[dep[static_cast<std::size_t>(k)]];
-  a.reduced_mass.noalias() = a.D.transpose() * a.weighted_D;
+  // (lazyProduct: coefficient by coefficient; the blocked product packs its operands, which for a
+  // 15 × 6 by 6 × 15 product costs more than the arithmetic)
+  a.reduced_mass.noalias() = a.D.transpose().lazyProduct(a.weighted_D);
   for (Eigen::Index j = 0; j < ni; ++j) a.reduced_mass(j, j) += a.mass[ind[static_cast<std::size_t>(j)]];
   a.llt.compute(a.reduced_mass);
   return a.llt.info() == Eigen::Success;

@@ -38,14 +38,16 @@ struct VehicleBridgeSystem::Newton {
   Eigen::MatrixXd H;  // n × 2W: x_v response to each contact force component
   Eigen::MatrixXd P;  // 4W × 2W: surface values of that response
   // One vehicle's blocks (its z rows, its wheels' force rows and surface columns):
-  //   L = I − γ A (factored), E = L⁻¹ Bs, Ds, Cz; G = Ds + γ Cz E.
+  //   L = I − γ A (factored through its rate block S, vehicle_newton.cpp), E = L⁻¹ Bs, Ds, Cz;
+  //   G = Ds + γ Cz E.
   // A, Bs, Cz, Ds are its difference-quotient Jacobian, kept across NewtonSetup::Refactor.
   struct VehicleBlock {
     Eigen::Index z0 = 0, nz = 0;  // of x_z
     Eigen::Index w0 = 0, nw = 0;  // first wheel, wheel count
     std::vector<bool> on_beam;    // its wheels' when A … Ds were taken
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-    Eigen::MatrixXd A, Bs, E, Ds, Cz, G, L;
+    Eigen::MatrixXd A, Bs, E, Ds, Cz, G, S;
+    Eigen::VectorXd work;
   };
   std::vector<VehicleBlock> blocks;
   // False after anything that changes the vehicles' Jacobians other than their motion: an event

@@ -67,11 +67,19 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
       blk.on_beam.assign(on_beam, on_beam + wheels);
       vehicle_jacobian(v, t, y.segment(v.offset, nz), ydot.segment(v.offset, nz), blk.A, blk.Bs, blk.Cz, blk.Ds);
     }
-    blk.L = -gamma * blk.A;
-    blk.L.diagonal().array() += 1.0;
-    blk.lu.compute(blk.L);
-    blk.E = blk.lu.solve(blk.Bs);
+    // L = I − γA with A = [0 I; A21 A22] (ż's first half is q̇_i itself: the difference quotients
+    // give that block to rounding) reduces to S = I − γ A22 − γ² A21 on the rates, and
+    // E = L⁻¹ Bs with Bs = [0; Bs2] (the road changes no q̇_i) to E2 = S⁻¹ Bs2, E1 = γ E2.
+    const Eigen::Index ni = nz / 2;
+    blk.S = -gamma * blk.A.bottomRightCorner(ni, ni);
+    blk.S.noalias() -= (gamma * gamma) * blk.A.bottomLeftCorner(ni, ni);
+    blk.S.diagonal().array() += 1.0;
+    blk.lu.compute(blk.S);
+    blk.E.resize(nz, 4 * wheels);
+    blk.E.bottomRows(ni) = blk.lu.solve(blk.Bs.bottomRows(ni));
+    blk.E.topRows(ni) = gamma * blk.E.bottomRows(ni);
     blk.G = blk.Ds + gamma * (blk.Cz * blk.E);
+    blk.work.resize(ni);
   }
   nw.jacobians_valid = true;
   // Beam response to each contact force component and its surface values.
@@ -133,10 +141,16 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
   }
   // y_z = L⁻¹ (b_z + γ Bs s0) = L⁻¹ b_z + γ E s0; the Schur right-hand side Ds s0 + Cz y_z.
   auto bz = b.tail(size_ - 2 * n_);
-  for (const Newton::VehicleBlock& blk : nw.blocks) {
+  for (Newton::VehicleBlock& blk : nw.blocks) {
     const auto s0 = nw.s0.segment(4 * blk.w0, 4 * blk.nw);
     auto yz = nw.yz.segment(blk.z0, blk.nz);
-    yz = blk.lu.solve(bz.segment(blk.z0, blk.nz));
+    // L⁻¹ b: the rates from S (b2 + γ A21 b1), then the positions b1 + γ (rates).
+    const Eigen::Index ni = blk.nz / 2;
+    const auto bv = bz.segment(blk.z0, blk.nz);
+    blk.work = bv.tail(ni);
+    blk.work.noalias() += nw.gamma * (blk.A.bottomLeftCorner(ni, ni) * bv.head(ni));
+    yz.tail(ni) = blk.lu.solve(blk.work);
+    yz.head(ni) = bv.head(ni) + nw.gamma * yz.tail(ni);
     yz.noalias() += nw.gamma * (blk.E * s0);
     auto r = nw.rhs.segment(2 * blk.w0, 2 * blk.nw);
     r.noalias() = blk.Ds * s0;
