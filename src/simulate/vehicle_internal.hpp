@@ -60,6 +60,22 @@ struct VehicleBridgeSystem::Newton {
   VehicleJacobianScales scales;  // of the vehicle Jacobian being taken
 };
 
+// The rigid wheels' coupling at one evaluation (all accelerations are affine in their forces).
+struct VehicleBridgeSystem::RigidCoupling {
+  Eigen::MatrixXd A;                      // ë_i per unit λ_j (= ė_i per unit impulse)
+  Eigen::VectorXd e_acc0;                 // ë_i with λ = 0 (Baumgarte terms excluded)
+  std::vector<Eigen::MatrixXd> vehicle;   // per vehicle: Δq̈ per unit λ of each rigid wheel (columns: all R)
+  Eigen::MatrixXd beam;                   // Δd̈ per unit λ_j
+  // The wheel centres' accelerations: ÿ_i, ẍ_i with λ = 0, and per unit λ_j (Y, X).
+  Eigen::VectorXd ydd0, xdd0;
+  Eigen::MatrixXd Y, X;
+  Eigen::VectorXd dd0;                    // d̈ with λ = 0
+  // Work arrays of one evaluation.
+  Eigen::VectorXd scratch, base, unit, b, lambda;
+  std::vector<Eigen::Index> mine;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+};
+
 namespace vehicle_detail {
 
 /// Baumgarte rate of the rigid contact constraint (1/s): e'' + 2 a e' + a² e = 0 pulls the drift

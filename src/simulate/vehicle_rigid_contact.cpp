@@ -14,18 +14,6 @@ namespace vbi {
 
 using namespace vehicle_detail;
 
-// The rigid wheels' coupling at one evaluation (all accelerations are affine in their forces).
-struct VehicleBridgeSystem::RigidCoupling {
-  Eigen::MatrixXd A;                      // ë_i per unit λ_j (= ė_i per unit impulse)
-  Eigen::VectorXd e_acc0;                 // ë_i with λ = 0 (Baumgarte terms excluded)
-  std::vector<Eigen::MatrixXd> vehicle;   // per vehicle: Δq̈ per unit λ of each rigid wheel (columns: all R)
-  Eigen::MatrixXd beam;                   // Δd̈ per unit λ_j
-  // The wheel centres' accelerations: ÿ_i, ẍ_i with λ = 0, and per unit λ_j (Y, X).
-  Eigen::VectorXd ydd0, xdd0;
-  Eigen::MatrixXd Y, X;
-  Eigen::VectorXd dd0;                    // d̈ with λ = 0
-};
-
 void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, const ConstVectorRef& dv,
                                          RigidCoupling& out) const {
   // Unknowns: the normal forces λ of the rigid wheels. Every acceleration is affine in them: the
@@ -59,27 +47,32 @@ void VehicleBridgeSystem::rigid_coupling(double t, const ConstVectorRef& d, cons
 // The vehicles through their augmented systems: a unit force on each rigid wheel of the same vehicle.
 void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) const {
   const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
-  Eigen::VectorXd scratch;
+  Eigen::VectorXd& scratch = out.scratch;
   out.ydd0.resize(R);
   out.xdd0.resize(R);
-  out.Y = Eigen::MatrixXd::Zero(R, R);
-  out.X = Eigen::MatrixXd::Zero(R, R);
-  out.vehicle.assign(vehicles_.size(), Eigen::MatrixXd());
+  out.Y.setZero(R, R);
+  out.X.setZero(R, R);
+  out.vehicle.resize(vehicles_.size());
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     Vehicle& v = *vehicles_[k];
-    std::vector<Eigen::Index> mine;
+    std::vector<Eigen::Index>& mine = out.mine;
+    mine.clear();
     for (Eigen::Index r = 0; r < R; ++r) {
       if (rigid_wheels_[static_cast<std::size_t>(r)].first == k) mine.push_back(r);
     }
-    if (mine.empty()) continue;
+    if (mine.empty()) {
+      out.vehicle[k].resize(0, 0);
+      continue;
+    }
     auto index_of = [&](Eigen::Index r, mbd::Coordinate c) {
       return mbd::coordinate_index(v.wheels[rigid_wheels_[static_cast<std::size_t>(r)].second].body, c);
     };
     contact_loads(v);
     scratch.resize(v.ni);
     v.dynamics->solve_accelerations(t, v.external, scratch);
-    const Eigen::VectorXd base = v.dynamics->qdd();
-    out.vehicle[k] = Eigen::MatrixXd::Zero(base.size(), R);
+    Eigen::VectorXd& base = out.base;
+    base = v.dynamics->qdd();
+    out.vehicle[k].setZero(base.size(), R);
     for (const Eigen::Index r : mine) {
       out.ydd0(r) = base[index_of(r, mbd::Coordinate::Y)];
       out.xdd0(r) = base[index_of(r, mbd::Coordinate::X)];
@@ -102,8 +95,8 @@ void VehicleBridgeSystem::rigid_beam_response(const ConstVectorRef& d, const Con
                                               RigidCoupling& out) const {
   const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
   Eigen::VectorXd& dd0 = out.dd0;
-  dd0 = Eigen::VectorXd::Zero(n_);
-  out.beam = Eigen::MatrixXd::Zero(n_, R);
+  dd0.setZero(n_);
+  out.beam.setZero(n_, R);
   if (beam_) {
     beam_->internal_force(d, dv, dd0);
     for (const auto& vp : vehicles_) {
@@ -115,7 +108,8 @@ void VehicleBridgeSystem::rigid_beam_response(const ConstVectorRef& d, const Con
       }
     }
     beam_->apply_inverse_mass(dd0);
-    Eigen::VectorXd unit(n_);
+    Eigen::VectorXd& unit = out.unit;
+    unit.resize(n_);
     for (Eigen::Index r = 0; r < R; ++r) {
       const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
       if (!vehicles_[k]->contact[i].on_beam) continue;
@@ -128,11 +122,14 @@ void VehicleBridgeSystem::rigid_beam_response(const ConstVectorRef& d, const Con
 }
 
 void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d, const ConstVectorRef& dv) const {
-  RigidCoupling coupling;
+  // (the coupling's arrays are kept: one evaluation does not allocate once they are sized)
+  if (!rigid_work_) rigid_work_ = std::make_unique<RigidCoupling>();
+  RigidCoupling& coupling = *rigid_work_;
   rigid_coupling(t, d, dv, coupling);
   // ë = −2a ė − a² e (Baumgarte: the drift of e decays, critically damped).
   const auto R = static_cast<Eigen::Index>(rigid_wheels_.size());
-  Eigen::VectorXd b(R);
+  Eigen::VectorXd& b = coupling.b;
+  b.resize(R);
   const double a = rigid_drift_rate;
   for (Eigen::Index r = 0; r < R; ++r) {
     const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
@@ -140,10 +137,11 @@ void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d
     // e = y − R − w = −δ and ė = −δ̇, from contact_forces.
     b(r) = 2.0 * a * c.overlap_rate + a * a * c.overlap_m - coupling.e_acc0(r);
   }
-  const Eigen::VectorXd lambda = coupling.A.partialPivLu().solve(b);
+  coupling.lu.compute(coupling.A);
+  coupling.lambda = coupling.lu.solve(b);
   for (Eigen::Index r = 0; r < R; ++r) {
     const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
-    vehicles_[k]->contact[i].normal_N = lambda(r);
+    vehicles_[k]->contact[i].normal_N = coupling.lambda(r);
   }
 }
 

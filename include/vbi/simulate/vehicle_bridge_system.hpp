@@ -210,6 +210,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   mutable mbd::Sample work_sample_;
   mutable std::vector<MechanismProbe> work_probe_;
   mutable std::vector<BeamPointLoad> work_loads_;
+  mutable std::unique_ptr<RigidCoupling> rigid_work_;  // the rigid wheels' coupled solve
   // Newton
   struct Newton;
   std::unique_ptr<Newton> newton_;
