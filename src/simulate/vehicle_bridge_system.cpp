@@ -84,8 +84,6 @@ std::vector<double> VehicleBridgeSystem::modal_frequencies_Hz() const {
 
 // ---- one evaluation -------------------------------------------------------------------------
 
-void VehicleBridgeSystem::configure(Vehicle& v, double t, const ConstVectorRef& z) const { v.configure(t, z); }
-
 void VehicleBridgeSystem::kinematics(Vehicle& v) const {
   v.read_wheel_centres();
   for (WheelContact& c : v.contact) c.on_beam = road_.on_deck(c.x_m);
@@ -101,21 +99,15 @@ void VehicleBridgeSystem::surface(const ConstVectorRef& d, const ConstVectorRef&
   c.profile_curvature = s.profile_curvature_per_m;
 }
 
-void VehicleBridgeSystem::contact_forces(Vehicle& v) const { v.update_contacts(); }
-
-void VehicleBridgeSystem::accelerate(Vehicle& v, double t, VectorRef zdot) const { v.accelerate(t, zdot, !static_phase_); }
-
-void VehicleBridgeSystem::contact_loads(Vehicle& v) const { v.contact_loads(!static_phase_); }
-
 void VehicleBridgeSystem::evaluate_contacts(double t, const ConstVectorRef& y) const {
   const auto d = y.head(n_);
   const auto dv = y.segment(n_, n_);
   for (const auto& vp : vehicles_) {
     Vehicle& v = *vp;
-    configure(v, t, y.segment(v.offset, 2 * v.ni));
+    v.configure(t, y.segment(v.offset, 2 * v.ni));
     kinematics(v);
     for (std::size_t i = 0; i < v.wheels.size(); ++i) surface(d, dv, v.first_wheel + i, v.contact[i]);
-    contact_forces(v);
+    v.update_contacts();
   }
 }
 
@@ -129,7 +121,7 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
   // root functions' evaluation at an accepted step, before its probes ask for accelerations).
   if (!(contacts_valid_ && cached_at(t, y))) evaluate_contacts(t, y);
   if (!rigid_wheels_.empty() && !static_phase_) solve_rigid_contacts(t, d, dv);
-  for (const auto& vp : vehicles_) accelerate(*vp, t, ydot.segment(vp->offset, 2 * vp->ni));
+  for (const auto& vp : vehicles_) vp->accelerate(t, ydot.segment(vp->offset, 2 * vp->ni), !static_phase_);
   if (n_ > 0) {
     ydot.head(n_) = dv;
     beam_->internal_force(d, dv, work_force_);
@@ -176,8 +168,6 @@ void VehicleBridgeSystem::rhs(double t, const ConstVectorRef& y, VectorRef ydot)
     throw std::runtime_error(fmt::format("the vehicle-bridge state became non-finite at t = {:.9g} s", t));
   }
 }
-
-Eigen::VectorXd VehicleBridgeSystem::pack(const Vehicle& v) const { return v.pack(); }
 
 // ---- events, probes, partition ------------------------------------------------------------
 
@@ -299,7 +289,7 @@ bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
                                                            iterations, false, v.repartition, v.rank_threshold);
     if (!check.change) continue;
     v.dynamics->set_partition(check.best);
-    y.segment(v.offset, 2 * v.ni) = pack(v);
+    y.segment(v.offset, 2 * v.ni) = v.pack();
     ++summary.repartitions;
     changed = true;
   }
@@ -313,12 +303,12 @@ bool VehicleBridgeSystem::recover(double t, Vector& y, RunSummary& summary) {
   try {
     for (auto& vp : vehicles_) {
       Vehicle& v = *vp;
-      configure(v, t, y.segment(v.offset, 2 * v.ni));
+      v.configure(t, y.segment(v.offset, 2 * v.ni));
       const mbd::PartitionCheck check = mbd::check_partition(v.model, v.dynamics->q(), t, v.dynamics->partition(), 0,
                                                              true, v.repartition, v.rank_threshold);
       if (!check.change) continue;
       v.dynamics->set_partition(check.best);
-      y.segment(v.offset, 2 * v.ni) = pack(v);
+      y.segment(v.offset, 2 * v.ni) = v.pack();
       ++summary.repartitions;
       changed = true;
     }

@@ -67,7 +67,7 @@ void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) c
     auto index_of = [&](Eigen::Index r, mbd::Coordinate c) {
       return mbd::coordinate_index(v.wheels[rigid_wheels_[static_cast<std::size_t>(r)].second].body, c);
     };
-    contact_loads(v);
+    v.contact_loads(!static_phase_);
     scratch.resize(v.ni);
     v.dynamics->solve_accelerations(t, v.external, scratch);
     Eigen::VectorXd& base = out.base;

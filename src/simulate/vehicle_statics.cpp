@@ -310,14 +310,14 @@ void VehicleBridgeSystem::drive_off(Vector& y) {
     mbd::project_initial_conditions(v.model, 0.0, s, v.newton);
     v.dynamics->solve_configuration(0.0, mbd::gather(s.q, v.dynamics->partition().independent),
                                     mbd::gather(s.qd, v.dynamics->partition().independent));
-    y.segment(v.offset, 2 * v.ni) = pack(v);
+    y.segment(v.offset, 2 * v.ni) = v.pack();
     v.dynamics->reset_newton_monitor();
   }
 }
 
 void VehicleBridgeSystem::solve_static_start() {
   Vector y = Vector::Zero(size_);
-  for (const auto& v : vehicles_) y.segment(v->offset, 2 * v->ni) = pack(*v);
+  for (const auto& v : vehicles_) y.segment(v->offset, 2 * v->ni) = v->pack();
   for (auto& v : vehicles_) v->dynamics->reset_newton_monitor();
   // Velocities zero while the statics are solved.
   for (const auto& v : vehicles_) y.segment(v->offset + v->ni, v->ni).setZero();

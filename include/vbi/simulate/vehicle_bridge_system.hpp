@@ -143,16 +143,12 @@ class VehicleBridgeSystem final : public CoupledSystem {
     cache_valid_ = false;
     contacts_valid_ = false;
   }
-  void configure(Vehicle& v, double t, const ConstVectorRef& z) const;
+  /// The wheels' centres (VehicleState) and which of them are on the deck (the Road).
   void kinematics(Vehicle& v) const;
   void surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index, WheelContact& c) const;
-  void contact_forces(Vehicle& v) const;
   /// Difference quotients of one vehicle's ż and contact forces at the last evaluation.
   void vehicle_jacobian(Vehicle& v, double t, const ConstVectorRef& z, const ConstVectorRef& zdot,
                         Eigen::MatrixXd& a, Eigen::MatrixXd& bs, Eigen::MatrixXd& cz, Eigen::MatrixXd& ds) const;
-  void accelerate(Vehicle& v, double t, VectorRef zdot) const;
-  /// The generalized forces of the wheels' contact (and drive torques) on vehicle v.
-  void contact_loads(Vehicle& v) const;
   /// Rigid wheels: their normal forces from the coupled acceleration balance of the beam and
   /// every vehicle (the constraint y − R − w(x) = 0 at acceleration level, with Baumgarte terms).
   void solve_rigid_contacts(double t, const ConstVectorRef& d, const ConstVectorRef& dv) const;
@@ -179,7 +175,6 @@ class VehicleBridgeSystem final : public CoupledSystem {
   struct Statics;
   void set_brackets(double t, const Vector& y);
   [[nodiscard]] double body_probe(std::size_t k, const MechanismProbe& probe, double t, const Vector& y) const;
-  [[nodiscard]] Eigen::VectorXd pack(const Vehicle& v) const;
 
   std::shared_ptr<const VehicleBridgeModel> model_;
   // Views of the model, which does not change while the system lives.
