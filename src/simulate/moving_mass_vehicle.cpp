@@ -8,6 +8,7 @@
 #include "vbi/mbd/driving_profile.hpp"
 #include "vbi/simulate/road.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
+#include "vbi/vehicle/builders.hpp"
 
 namespace vbi {
 namespace {
@@ -26,35 +27,24 @@ VehicleSimulationSpec moving_mass_vehicle(const SimulationSpec& spec) {
   const MovingLoadSpec& load = spec.load;
   if (load.kind == MovingSystemKind::Forces) throw std::invalid_argument("moving_mass_vehicle: the load is moving forces");
   if (!(load.mass_kg > 0.0)) throw std::invalid_argument("moving mass: mass must be > 0");
-  const bool hertz = load.kind == MovingSystemKind::MassHertz;
-  const double R = moving_mass_wheel_radius_m;
-
-  VehicleSpec v;
-  v.name = "mass";
-  mbd::Model& m = v.model;
-  m.gravity_m_per_s2 = mbd::Vec2(0.0, -load.gravity_m_per_s2);
-  m.bodies = {mbd::Body{"mass", load.mass_kg, 1.0}};  // its angle is held: the inertia never acts
-  m.constraints.emplace_back(mbd::AbsoluteConstraint{"path", 0, mbd::Coordinate::X, path_profile(load.path)});
-  m.constraints.emplace_back(mbd::AbsoluteConstraint{"upright", 0, mbd::Coordinate::Phi, mbd::DrivingProfile::constant(0.0)});
-  // At rest on the undeformed road at x₀ (its profile included), the Hertz wheel pressed by δ₀.
-  const Road road(nullptr, spec.beam.length_m(), spec.road_profile);
-  const double x0 = load.path.start_m;
-  const double weight = load.mass_kg * load.gravity_m_per_s2;
-  const double delta0 = hertz ? std::pow(weight / load.hertz_N_per_m1_5, 2.0 / 3.0) : 0.0;
-  v.initial = mbd::zero_state(m);
-  mbd::set_body(v.initial, 0, mbd::Vec2(x0, R + road.profile(x0).height_m - delta0), 0.0);
-  v.speed_m_per_s = load.path.speed_m_per_s;
-  v.static_start = false;
-  WheelSpec w;
-  w.name = "wheel";
-  w.body = 0;
-  w.radius_m = R;
-  if (hertz) {
-    w.law = HertzContact{load.hertz_N_per_m1_5};
+  // At rest on the undeformed road at x₀ (its profile included), a Hertz wheel pressed by δ₀.
+  VehicleBasics basics;
+  basics.name = "mass";
+  basics.start_m = load.path.start_m;
+  basics.speed_m_per_s = load.path.speed_m_per_s;
+  basics.gravity_m_per_s2 = load.gravity_m_per_s2;
+  basics.static_start = false;
+  basics.wheel = WheelSpec{};
+  basics.wheel.radius_m = moving_mass_wheel_radius_m;
+  if (load.kind == MovingSystemKind::MassHertz) {
+    basics.wheel.law = HertzContact{load.hertz_N_per_m1_5};
   } else {
-    w.law = RigidContact{};
+    basics.wheel.law = RigidContact{};
   }
-  v.wheels = {w};
+  const Road road(nullptr, spec.beam.length_m(), spec.road_profile);
+  const VehicleSpec v = build_moving_mass(basics, MovingMassParameters{load.mass_kg, path_profile(load.path)},
+                                          road.profile(load.path.start_m).height_m);
+  const double R = moving_mass_wheel_radius_m;
 
   VehicleSimulationSpec out;
   out.beam = spec.beam;

@@ -222,6 +222,30 @@ double front_overhang_of(const RailcarParameters& car) {
   return std::isnan(car.front_overhang_m) ? 0.5 * (car.length_m - car.bogie_spacing_m) : car.front_overhang_m;
 }
 
+VehicleSpec build_moving_mass(const VehicleBasics& basics, const MovingMassParameters& p, double ground_height_m) {
+  require_positive(p.mass_kg, "mass");
+  require_positive(basics.wheel.radius_m, "radius");
+  VehicleSpec v;
+  v.name = basics.name;
+  mbd::Model& m = v.model;
+  m.gravity_m_per_s2 = Vec2(0.0, -basics.gravity_m_per_s2);
+  m.bodies = {mbd::Body{"mass", p.mass_kg, 1.0}};  // its angle is held: the inertia never acts
+  m.constraints.emplace_back(mbd::AbsoluteConstraint{"path", 0, mbd::Coordinate::X, p.path});
+  m.constraints.emplace_back(mbd::AbsoluteConstraint{"upright", 0, mbd::Coordinate::Phi, mbd::DrivingProfile::constant(0.0)});
+  WheelSpec w = basics.wheel;
+  w.name = "wheel";
+  w.body = 0;
+  w.mount = 0;
+  const double weight = p.mass_kg * basics.gravity_m_per_s2;
+  const double overlap = is_rigid(w.law) ? 0.0 : overlap_under_m(w.law, weight);
+  v.initial = mbd::zero_state(m);
+  mbd::set_body(v.initial, 0, Vec2(basics.start_m, w.radius_m + ground_height_m - overlap), 0.0);
+  v.speed_m_per_s = basics.speed_m_per_s;
+  v.static_start = basics.static_start;
+  v.wheels = {w};
+  return v;
+}
+
 VehicleSpec build_sprung_mass(const VehicleBasics& basics, const SprungMassParameters& p) {
   require_positive(p.mass_kg, "mass");
   require_positive(p.stiffness_N_per_m, "suspension_stiffness");

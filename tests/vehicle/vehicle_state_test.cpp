@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "vbi/mbd/driving_profile.hpp"
 #include "vbi/mbd/geometry.hpp"
 #include "vbi/vehicle/builders.hpp"
 #include "vbi/vehicle/vehicle_model.hpp"
@@ -152,6 +153,39 @@ TEST(VehicleState, QuarterCarJacobianOnFlatGroundIsTheTwoMassModel) {
   expect_rel(Bs(ni + jw, 0), kt / mu, 1e-6, "d(wheel acc)/dw");
   EXPECT_NEAR(Bs(ni + jb, 0), 0.0, 1e-6 * kt / mu);  // the body feels the road only through the wheel
   RecordProperty("d_wheel_acc_d_wheel_y_relative_error", std::to_string(A(ni + jw, jw) / (-(ks + kt) / mu) - 1.0));
+}
+
+TEST(VehicleState, MovingMassIsOneHeightDrivenAlongItsPathAndPressedByItsWeight) {
+  const double m = 5000.0, K = 1.0e10, x0 = -2.0, v = 20.0;
+  VehicleBasics basics;
+  basics.name = "mass";
+  basics.start_m = x0;
+  basics.speed_m_per_s = v;
+  basics.static_start = false;
+  basics.wheel.radius_m = 1e-3;
+  basics.wheel.law = HertzContact{K};
+  const VehicleSpec spec =
+      build_moving_mass(basics, MovingMassParameters{m, mbd::DrivingProfile::constant_rate(x0, v)}, 0.0);
+  const VehicleModel model = build_vehicle_model(spec);
+  ASSERT_EQ(model.ni, 1);  // the height: x is driven, the angle held
+  VehicleState state(model);
+  // Pressed by δ₀ = (m g / K)^(2/3): the Hertz force K δ₀^1.5 carries the weight.
+  const Eigen::VectorXd z0 = state.pack();
+  state.configure(0.0, z0);
+  state.read_wheel_centres();
+  state.update_contacts();
+  EXPECT_NEAR(state.contact[0].overlap_m, std::pow(m * g / K, 2.0 / 3.0), 1e-15);
+  EXPECT_NEAR(state.contact[0].normal_N, m * g, 1e-9 * m * g);
+  Eigen::VectorXd zdot(2);
+  state.accelerate(0.0, zdot, true);
+  EXPECT_NEAR(zdot(1), 0.0, 1e-9 * g);  // at rest vertically: weight and contact force balance
+  // Half a second later, whatever the height: x = x₀ + v t, moving at v.
+  Eigen::VectorXd z = z0;
+  z(0) += 1e-4;
+  state.configure(0.5, z);
+  state.read_wheel_centres();
+  EXPECT_NEAR(state.contact[0].x_m, x0 + v * 0.5, 1e-12);
+  EXPECT_NEAR(state.contact[0].vx, v, 1e-12);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 // A run's static start (VehicleSpec::static_start) then only adds the beam's deflection.
 //
 // The vertical models are the textbook ones:
+//   moving mass    m on its wheel, driven along its path (paper section 2): 1 DOF
 //   sprung mass    m on a spring-damper k, c over a light wheel (Yang & Yau 1997): 1 DOF
 //   quarter car    sprung mass on the suspension (k, c) over an unsprung mass on the tyre (the
 //                  wheel's contact law): 2 DOF
@@ -37,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "vbi/mbd/driving_profile.hpp"
 #include "vbi/mbd/geometry.hpp"
 #include "vbi/vehicle/vehicle_spec.hpp"
 
@@ -59,6 +61,17 @@ struct VehicleBasics {
     w.law = LinearContact{};
     return w;
   }();
+};
+
+/// The moving mass of paper section 2. Body: mass, its x driven along `path` and its angle held,
+/// so that its one degree of freedom is its height; one wheel "wheel" on it (basics.wheel: a
+/// Hertz wheel starts pressed by the overlap of its weight, a rigid one touching), starting at
+/// rest at basics.start_m on a road of height `ground_height_m` there. Its pitch inertia never
+/// acts (1 kg m²). Unlike the other builders' vehicles it starts where it is put: the paper's
+/// moving mass has no static start (basics.static_start says whether the run solves one).
+struct MovingMassParameters {
+  double mass_kg = 0.0;
+  mbd::DrivingProfile path;  ///< x(t) of the mass (basics.start_m at t = 0)
 };
 
 /// Bodies: mass (its pitch held), axle (slides vertically under it), wheel (on the axle).
@@ -127,6 +140,8 @@ class VehicleBuildError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+[[nodiscard]] VehicleSpec build_moving_mass(const VehicleBasics& basics, const MovingMassParameters& p,
+                                            double ground_height_m = 0.0);
 [[nodiscard]] VehicleSpec build_sprung_mass(const VehicleBasics& basics, const SprungMassParameters& p);
 [[nodiscard]] VehicleSpec build_quarter_car(const VehicleBasics& basics, const QuarterCarParameters& p);
 [[nodiscard]] VehicleSpec build_half_car(const VehicleBasics& basics, const HalfCarParameters& p);
