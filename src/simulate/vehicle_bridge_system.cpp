@@ -438,6 +438,14 @@ double VehicleBridgeSystem::body_probe(std::size_t k, const MechanismProbe& prob
   }
   if (kinematic) {
     ensure_contacts(t, y);  // (qdd and lambda below are then stale, and not read)
+  } else if (rigid_wheels_.empty() && !(cache_valid_ && cached_at(t, y))) {
+    // Compliant wheels: a vehicle's accelerations (and reactions) follow from its own
+    // configuration and the road under its wheels, so only this vehicle is solved (a train's
+    // body-acceleration probe would otherwise solve every car at every sample).
+    ensure_contacts(t, y);
+    Vehicle& solved = *vehicles_.at(k);
+    work_rates_[5].resize(2 * solved.ni);
+    solved.accelerate(t, work_rates_[5], !static_phase_);
   } else {
     ensure(t, y);
   }

@@ -201,7 +201,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   mutable Vector cached_y_;
   mutable std::vector<BeamDynamics::Shape> shapes_;  // per wheel (global index)
   mutable Eigen::VectorXd work_force_, work_mass_;
-  mutable std::array<Vector, 5> work_rates_;  // ẏ of evaluations that are not the integrator's
+  mutable std::array<Vector, 6> work_rates_;  // ẏ of evaluations that are not the integrator's
   mutable mbd::Sample work_sample_;
   mutable std::vector<MechanismProbe> work_probe_;
   mutable std::vector<BeamPointLoad> work_loads_;
