@@ -17,9 +17,10 @@ void lu_solve_in_place(const Eigen::FullPivLU<Eigen::MatrixXd>& lu, Rhs& x, Work
   x = lu.permutationQ() * work;
 }
 
-/// X ← A⁻¹ X for a matrix of a few right-hand sides, column by column with plain substitution
-/// (the same operations as the vector solve, in axpy form): Eigen's blocked matrix solve packs
-/// its operands, which for the 6 × 15 blocks of a railcar costs more than the arithmetic.
+/// X ← A⁻¹ X for a matrix of a few right-hand sides, column by column with plain substitution in
+/// axpy form (not Eigen's order of operations: the numbers differ by rounding): Eigen's blocked
+/// matrix solve packs its operands, which for the 6 × 15 blocks of a railcar costs more than the
+/// arithmetic.
 inline void lu_solve_columns_in_place(const Eigen::FullPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& x,
                                       Eigen::MatrixXd& work) {
   const Eigen::MatrixXd& f = lu.matrixLU();

@@ -60,10 +60,7 @@ void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) c
     for (Eigen::Index r = 0; r < R; ++r) {
       if (rigid_wheels_[static_cast<std::size_t>(r)].first == k) mine.push_back(r);
     }
-    if (mine.empty()) {
-      out.vehicle[k].resize(0, 0);
-      continue;
-    }
+    if (mine.empty()) continue;  // (its column block stays empty: the rigid wheels never change)
     auto index_of = [&](Eigen::Index r, mbd::Coordinate c) {
       return mbd::coordinate_index(v.wheels[rigid_wheels_[static_cast<std::size_t>(r)].second].body, c);
     };

@@ -24,8 +24,7 @@ double& road_value(WheelContact& c, int k) {
 }  // namespace
 
 VehicleState::VehicleState(const VehicleModel& m)
-    : vehicle(m),
-      name(m.name),
+    : name(m.name),
       model(m.model),
       wheels(m.wheels),
       static_start(m.static_start),

@@ -128,29 +128,31 @@ TEST(VehicleState, QuarterCarJacobianOnFlatGroundIsTheTwoMassModel) {
     return Eigen::Index{0};
   };
   const Eigen::Index ni = v.ni, jb = column_of("body"), jw = column_of("wheel");
-  // Forward differences of a model linear in the heights: what is left is rounding, the
-  // accelerations' ~1e-16 g over the perturbation (3e-8 m for the heights, 1e-9 m/s for their
-  // rates): 3e-8 and 1e-6 s^-2 against entries of 64 to 4000 s^-2 and 0.4 to 28 s^-1.
+  // Forward differences of a model linear in the heights: what is left is rounding, a force's
+  // ~1e-16 relative over the perturbation, which is 1e-7 of max(|z|, scale): ~5e-8 m for the
+  // heights, 1e-9 m/s for their rates (at rest), 1e-10 m and 1e-9 m/s for the road's height and
+  // rate. Expected relative errors ~1e-9 (heights), ~2e-7 (rates), ~2e-8 (road height), ~2e-6
+  // (road rate); measured 1.6e-9, 2.4e-7, 8.3e-8, 1.5e-6. The bounds are a few times those.
   auto expect_rel = [](double got, double want, double rel, const char* what) {
     EXPECT_NEAR(got / want, 1.0, rel) << what << ": " << got << " against " << want;
   };
-  expect_rel(A(ni + jb, jb), -ks / ms, 1e-6, "d(body acc)/d(body y)");
-  expect_rel(A(ni + jb, jw), ks / ms, 1e-6, "d(body acc)/d(wheel y)");
-  expect_rel(A(ni + jw, jw), -(ks + kt) / mu, 1e-6, "d(wheel acc)/d(wheel y)");
-  expect_rel(A(ni + jw, jb), ks / mu, 1e-6, "d(wheel acc)/d(body y)");
-  expect_rel(A(ni + jb, ni + jb), -cs / ms, 1e-5, "d(body acc)/d(body vy)");
-  expect_rel(A(ni + jw, ni + jw), -(cs + ct) / mu, 1e-5, "d(wheel acc)/d(wheel vy)");
-  expect_rel(A(ni + jw, ni + jb), cs / mu, 1e-5, "d(wheel acc)/d(body vy)");
-  // ż's first half is q̇_i itself.
-  EXPECT_NEAR((A.topRightCorner(ni, ni) - Eigen::MatrixXd::Identity(ni, ni)).cwiseAbs().maxCoeff(), 0.0, 1e-6);
-  EXPECT_NEAR(A.topLeftCorner(ni, ni).cwiseAbs().maxCoeff(), 0.0, 1e-6);
+  expect_rel(A(ni + jb, jb), -ks / ms, 1e-8, "d(body acc)/d(body y)");
+  expect_rel(A(ni + jb, jw), ks / ms, 1e-8, "d(body acc)/d(wheel y)");
+  expect_rel(A(ni + jw, jw), -(ks + kt) / mu, 1e-8, "d(wheel acc)/d(wheel y)");
+  expect_rel(A(ni + jw, jb), ks / mu, 1e-8, "d(wheel acc)/d(body y)");
+  expect_rel(A(ni + jb, ni + jb), -cs / ms, 1e-6, "d(body acc)/d(body vy)");
+  expect_rel(A(ni + jw, ni + jw), -(cs + ct) / mu, 1e-6, "d(wheel acc)/d(wheel vy)");
+  expect_rel(A(ni + jw, ni + jb), cs / mu, 1e-6, "d(wheel acc)/d(body vy)");
+  // ż's first half is q̇_i itself: (0 + σ − 0) / σ, exactly 1, and exactly 0 for the positions.
+  EXPECT_NEAR((A.topRightCorner(ni, ni) - Eigen::MatrixXd::Identity(ni, ni)).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR(A.topLeftCorner(ni, ni).cwiseAbs().maxCoeff(), 0.0, 1e-12);
   // The road under the wheel: N = kt δ + ct δ̇ with δ = R − (y − w), δ̇ = −ẏ + ẇ + ẋ w'.
-  expect_rel(Ds(0, 0), kt, 1e-6, "dN/dw");
+  expect_rel(Ds(0, 0), kt, 5e-7, "dN/dw");
   expect_rel(Ds(0, 2), ct, 1e-5, "dN/d(w rate)");
   EXPECT_NEAR(Ds(0, 1), 0.0, 1e-6 * kt);  // ẋ = 0: the slope does not press
-  expect_rel(Cz(0, jw), -kt, 1e-6, "dN/d(wheel y)");
+  expect_rel(Cz(0, jw), -kt, 1e-8, "dN/d(wheel y)");
   expect_rel(Cz(0, ni + jw), -ct, 1e-5, "dN/d(wheel vy)");
-  expect_rel(Bs(ni + jw, 0), kt / mu, 1e-6, "d(wheel acc)/dw");
+  expect_rel(Bs(ni + jw, 0), kt / mu, 5e-7, "d(wheel acc)/dw");
   EXPECT_NEAR(Bs(ni + jb, 0), 0.0, 1e-6 * kt / mu);  // the body feels the road only through the wheel
   RecordProperty("d_wheel_acc_d_wheel_y_relative_error", std::to_string(A(ni + jw, jw) / (-(ks + kt) / mu) - 1.0));
 }

@@ -36,6 +36,7 @@ struct VehicleJacobianScales {
 };
 
 struct VehicleState {
+  /// Views `m`, which must outlive the state.
   explicit VehicleState(const VehicleModel& m);
 
   /// z → the configuration and velocities (the dependent coordinates solved).
@@ -59,7 +60,6 @@ struct VehicleState {
   void jacobian(double t, const mbd::ConstVecRef& z, const mbd::ConstVecRef& zdot, const VehicleJacobianScales& scales,
                 bool drive, Eigen::MatrixXd& A, Eigen::MatrixXd& Bs, Eigen::MatrixXd& Cz, Eigen::MatrixXd& Ds);
 
-  const VehicleModel& vehicle;
   const std::string& name;
   const mbd::Model& model;
   const std::vector<WheelSpec>& wheels;
