@@ -12,10 +12,12 @@ option(VBI_WERROR "Treat compiler warnings as errors" OFF)
 option(VBI_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(VBI_BUILD_APPS "Build the vbi command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(VBI_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev)" ${PROJECT_IS_TOP_LEVEL})
-# The sanitizer build's test sources at -O0: they compile in 40-60 % of the -O1 time (a test TU
-# is mostly GoogleTest macros) while the library and the CLI, where the tests spend their time,
-# keep the preset's optimisation. The debug preset turns it on.
-option(VBI_TESTS_UNOPTIMISED "Compile the test sources at -O0" OFF)
+# The sanitizer build's test sources at -O0 and without sanitizer instrumentation: a test TU is
+# mostly GoogleTest macros and Eigen templates, and compiles in about half the instrumented -O1
+# time. The library and the CLI, where the tests spend their time and the physics is, keep the
+# preset's optimisation and instrumentation (ASan and UBSan work across mixed objects). The debug
+# preset turns it on.
+option(VBI_TESTS_UNOPTIMISED "Compile the test sources at -O0 without sanitizers" OFF)
 
 include(Deps)
 

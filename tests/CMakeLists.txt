@@ -19,7 +19,7 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
   target_link_libraries(vbi_${room}_tests PRIVATE vbi::vbi vbi_warnings GTest::gtest_main fmt::fmt
     nlohmann_json::nlohmann_json)
   if(VBI_TESTS_UNOPTIMISED)
-    target_compile_options(vbi_${room}_tests PRIVATE -O0)
+    target_compile_options(vbi_${room}_tests PRIVATE -O0 -fno-sanitize=all)
   endif()
   if(room STREQUAL "output")  # reads history.h5 back with the HDF5 C library
     target_link_libraries(vbi_${room}_tests PRIVATE hdf5::hdf5 hdf5::hdf5_hl)
