@@ -35,8 +35,11 @@ struct VehicleBridgeSystem::Vehicle : VehicleState {
 struct VehicleBridgeSystem::Newton {
   std::unique_ptr<BeamDynamics::NewtonBlock> beam;  // null for a rigid bridge
   double gamma = 0.0;
-  Eigen::MatrixXd H;  // n × 2W: x_v response to each contact force component
-  Eigen::MatrixXd P;  // 4W × 2W: surface values of that response
+  // The force components of the wheels on the beam (2j, 2j + 1 for wheel j): the only ones
+  // that load the beam, so the only columns of H, P and G P that are not zero.
+  std::vector<Eigen::Index> active;
+  Eigen::MatrixXd H;  // n × 2c: x_v response to each active contact force component
+  Eigen::MatrixXd P;  // 4W × 2c: surface values of that response
   // One vehicle's blocks (its z rows, its wheels' force rows and surface columns):
   //   L = I − γ A (factored through its rate block S, vehicle_newton.cpp), E = L⁻¹ Bs, Ds, Cz;
   //   G = Ds + γ Cz E.
@@ -45,6 +48,7 @@ struct VehicleBridgeSystem::Newton {
     Eigen::Index z0 = 0, nz = 0;  // of x_z
     Eigen::Index w0 = 0, nw = 0;  // first wheel, wheel count
     std::vector<bool> on_beam;    // its wheels' when A … Ds were taken
+    bool on_deck = false;         // a wheel of it is on the beam now (E and G are then current)
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::MatrixXd A, Bs, E, Ds, Cz, G, S;
     Eigen::VectorXd work;
@@ -53,10 +57,11 @@ struct VehicleBridgeSystem::Newton {
   // False after anything that changes the vehicles' Jacobians other than their motion: an event
   // that is not a node crossing, a repartition, a recovery.
   bool jacobians_valid = false;
-  Eigen::PartialPivLU<Eigen::MatrixXd> schur;  // of I − G P (2W × 2W)
+  Eigen::PartialPivLU<Eigen::MatrixXd> schur;  // of I − G P in the active rows and columns (2c × 2c)
+  Eigen::MatrixXd gp;                          // one vehicle's rows of G P (work array)
   std::vector<BeamDynamics::Shape> shapes;
   std::vector<bool> on_beam;
-  Eigen::VectorXd s0, rhs, phi, surface, yz, dv;
+  Eigen::VectorXd s0, rhs, phi_active, surface, yz, dv;
   VehicleJacobianScales scales;  // of the vehicle Jacobian being taken
 };
 

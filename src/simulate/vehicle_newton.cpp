@@ -33,17 +33,34 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
 //  [ −γ Bs P     I − γ A  ] [x_z] = [ b_z + γ Bs s0  ]
 // A, Bs, Cz and Ds are block diagonal by vehicle (vehicles touch only through the beam, in P).
 // Each vehicle's x_z is eliminated with its own L = I − γA:
-//   x_z = L⁻¹ (r_z + γ Bs P φ),   (I − G P) φ = Ds s0 + Cz L⁻¹ r_z,   G = Ds + γ Cz L⁻¹ Bs,
-// so the only coupled factorisation is the 2W × 2W Schur matrix I − G P (a train of 8 cars:
-// 64 × 64 instead of the whole 2W + Z ≈ 300).
+//   x_z = L⁻¹ (r_z + γ Bs P φ),   (I − G P) φ = Ds s0 + Cz L⁻¹ r_z,   G = Ds + γ Cz L⁻¹ Bs.
+// P is zero but in the columns and rows of the wheels on the beam (the active set C: only they
+// load it and only their surface moves with it), so x_z and the beam need only φ_C, and
+//   (I − (G P)_CC) φ_C = (Ds s0 + Cz L⁻¹ r_z)_C
+// is the only coupled factorisation: 2c × 2c for the c wheels on the deck (a train of 8 cars on a
+// 20 m deck: about 20 × 20, where the whole system is 2W + Z ≈ 300). A vehicle with no wheel on
+// the deck needs only its own L.
 void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, double gamma, NewtonSetup setup) {
   Newton& nw = *newton_;
   const bool rebuild = setup == NewtonSetup::Rebuild || !nw.jacobians_valid || nw.blocks.size() != vehicles_.size();
   nw.gamma = gamma;
   if (beam_) newton_->beam->prepare(gamma);
+  // The contact points first (usually a cache hit: the stepper has just evaluated f here). A
+  // refactorisation at a new γ on kept vehicle blocks needs only them, for the beam's shape
+  // functions under the wheels; the accelerations are evaluated when a block is rebuilt.
+  if (!(contacts_valid_ && cached_at(t, y))) {
+    if (!rigid_wheels_.empty()) {
+      evaluate(t, y, nullptr);
+    } else {
+      evaluate_contacts(t, y);
+      cached_t_ = t;
+      cached_y_ = y;
+      cache_valid_ = false;
+      contacts_valid_ = true;
+    }
+  }
   Vector& ydot = work_rates_[2];
-  ydot.resize(size_);
-  evaluate(t, y, &ydot);
+  bool have_rates = false;
   const auto W = static_cast<Eigen::Index>(wheel_count_);
   // The beam's shape functions at the contact points of this evaluation.
   nw.shapes = shapes_;
@@ -65,6 +82,12 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
       blk.w0 = static_cast<Eigen::Index>(v.first_wheel);
       blk.nw = wheels;
       blk.on_beam.assign(on_beam, on_beam + wheels);
+      if (!have_rates) {
+        // (the vehicles' workspaces then hold this evaluation, as vehicle_jacobian expects)
+        ydot.resize(size_);
+        evaluate(t, y, &ydot);
+        have_rates = true;
+      }
       vehicle_jacobian(v, t, y.segment(v.offset, nz), ydot.segment(v.offset, nz), blk.A, blk.Bs, blk.Cz, blk.Ds);
     }
     // L = I − γA with A = [0 I; A21 A22] (ż's first half is q̇_i itself: the difference quotients
@@ -75,48 +98,63 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
     blk.S.noalias() -= (gamma * gamma) * blk.A.bottomLeftCorner(ni, ni);
     blk.S.diagonal().array() += 1.0;
     blk.lu.compute(blk.S);
-    blk.E.resize(nz, 4 * wheels);
-    blk.E.bottomRows(ni) = blk.lu.solve(blk.Bs.bottomRows(ni));
-    blk.E.topRows(ni) = gamma * blk.E.bottomRows(ni);
-    blk.G = blk.Ds + gamma * (blk.Cz * blk.E);
+    blk.on_deck = beam_ && std::any_of(on_beam, on_beam + wheels, [](bool b) { return b; });
+    if (blk.on_deck) {
+      blk.E.resize(nz, 4 * wheels);
+      blk.E.bottomRows(ni) = blk.lu.solve(blk.Bs.bottomRows(ni));
+      blk.E.topRows(ni) = gamma * blk.E.bottomRows(ni);
+      blk.G = blk.Ds + gamma * (blk.Cz * blk.E);
+    }
     blk.work.resize(ni);
   }
   nw.jacobians_valid = true;
-  // Beam response to each contact force component and its surface values.
-  nw.H.setZero(n_, 2 * W);
-  nw.P.setZero(4 * W, 2 * W);
-  if (beam_) {
+  // Beam response to each active contact force component and its surface values.
+  nw.active.clear();
+  for (std::size_t j = 0; j < wheel_count_; ++j) {
+    if (!nw.on_beam[j]) continue;
+    nw.active.push_back(2 * static_cast<Eigen::Index>(j));
+    nw.active.push_back(2 * static_cast<Eigen::Index>(j) + 1);
+  }
+  const auto c2 = static_cast<Eigen::Index>(nw.active.size());
+  nw.H.setZero(n_, c2);
+  nw.P.setZero(4 * W, c2);
+  if (beam_ && c2 > 0) {
     Eigen::VectorXd load(n_);
-    for (std::size_t j = 0; j < wheel_count_; ++j) {
-      if (!nw.on_beam[j]) continue;
-      const BeamDynamics::Shape& s = nw.shapes[j];
-      for (int k = 0; k < 2; ++k) {
-        load.setZero();
-        // Force on the beam per unit contact force: −N downward, −T along.
-        BeamDynamics::add_point_load(s, k == 1 ? -1.0 : 0.0, k == 0 ? -1.0 : 0.0, load);
-        nw.H.col(2 * static_cast<Eigen::Index>(j) + k) = newton_->beam->load_response(load);
-      }
+    for (Eigen::Index a = 0; a < c2; ++a) {
+      const Eigen::Index col = nw.active[static_cast<std::size_t>(a)];
+      const BeamDynamics::Shape& s = nw.shapes[static_cast<std::size_t>(col / 2)];
+      load.setZero();
+      // Force on the beam per unit contact force: −N downward, −T along.
+      BeamDynamics::add_point_load(s, col % 2 == 1 ? -1.0 : 0.0, col % 2 == 0 ? -1.0 : 0.0, load);
+      nw.H.col(a) = newton_->beam->load_response(load);
     }
     for (std::size_t j = 0; j < wheel_count_; ++j) {
       if (!nw.on_beam[j]) continue;
       const BeamDynamics::Shape& s = nw.shapes[j];
       const auto r = 4 * static_cast<Eigen::Index>(j);
-      for (Eigen::Index c = 0; c < 2 * W; ++c) {
-        const auto h = nw.H.col(c);
-        nw.P(r, c) = gamma * s.w_of(h);
-        nw.P(r + 1, c) = gamma * s.dot(s.dw, s.mdw, h);
-        nw.P(r + 2, c) = s.w_of(h);
-        nw.P(r + 3, c) = s.u_of(h);
+      for (Eigen::Index a = 0; a < c2; ++a) {
+        const auto h = nw.H.col(a);
+        nw.P(r, a) = gamma * s.w_of(h);
+        nw.P(r + 1, a) = gamma * s.dot(s.dw, s.mdw, h);
+        nw.P(r + 2, a) = s.w_of(h);
+        nw.P(r + 3, a) = s.u_of(h);
       }
     }
   }
-  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(2 * W, 2 * W);
+  // I − (G P)_CC: each vehicle on the deck contributes its active rows.
+  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(c2, c2);
+  Eigen::Index row = 0;  // nw.active is ordered by wheel, the blocks too
   for (const Newton::VehicleBlock& blk : nw.blocks) {
-    m.middleRows(2 * blk.w0, 2 * blk.nw).noalias() -= blk.G * nw.P.middleRows(4 * blk.w0, 4 * blk.nw);
+    if (!blk.on_deck) continue;
+    nw.gp.noalias() = blk.G * nw.P.middleRows(4 * blk.w0, 4 * blk.nw);
+    for (; row < c2 && nw.active[static_cast<std::size_t>(row)] < 2 * (blk.w0 + blk.nw); ++row) {
+      m.row(row) -= nw.gp.row(nw.active[static_cast<std::size_t>(row)] - 2 * blk.w0);
+    }
   }
-  nw.schur.compute(m);
+  if (c2 > 0) nw.schur.compute(m);
   nw.s0.resize(4 * W);
   nw.rhs.resize(2 * W);
+  nw.phi_active.resize(c2);
   nw.surface.resize(4 * W);
   nw.yz.resize(size_ - 2 * n_);
 }
@@ -139,10 +177,11 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
       nw.s0(r + 3) = s.u_of(xv);
     }
   }
-  // y_z = L⁻¹ (b_z + γ Bs s0) = L⁻¹ b_z + γ E s0; the Schur right-hand side Ds s0 + Cz y_z.
+  // y_z = L⁻¹ (b_z + γ Bs s0) = L⁻¹ b_z + γ E s0; the Schur right-hand side (Ds s0 + Cz y_z)_C.
   auto bz = b.tail(size_ - 2 * n_);
+  const auto c2 = static_cast<Eigen::Index>(nw.active.size());
+  Eigen::Index row = 0;
   for (Newton::VehicleBlock& blk : nw.blocks) {
-    const auto s0 = nw.s0.segment(4 * blk.w0, 4 * blk.nw);
     auto yz = nw.yz.segment(blk.z0, blk.nz);
     // L⁻¹ b: the rates from S (b2 + γ A21 b1), then the positions b1 + γ (rates).
     const Eigen::Index ni = blk.nz / 2;
@@ -151,21 +190,26 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
     blk.work.noalias() += nw.gamma * (blk.A.bottomLeftCorner(ni, ni) * bv.head(ni));
     yz.tail(ni) = blk.lu.solve(blk.work);
     yz.head(ni) = bv.head(ni) + nw.gamma * yz.tail(ni);
+    if (!blk.on_deck) continue;  // (s0 and P are zero in its rows: y_z is its x_z)
+    const auto s0 = nw.s0.segment(4 * blk.w0, 4 * blk.nw);
     yz.noalias() += nw.gamma * (blk.E * s0);
     auto r = nw.rhs.segment(2 * blk.w0, 2 * blk.nw);
     r.noalias() = blk.Ds * s0;
     r.noalias() += blk.Cz * yz;
+    for (; row < c2 && nw.active[static_cast<std::size_t>(row)] < 2 * (blk.w0 + blk.nw); ++row) {
+      nw.phi_active[row] = nw.rhs[nw.active[static_cast<std::size_t>(row)]];
+    }
   }
-  nw.phi = nw.schur.solve(nw.rhs);
+  if (c2 > 0) nw.phi_active = nw.schur.solve(nw.phi_active);
   // x_z = y_z + γ E (P φ).
-  nw.surface.noalias() = nw.P * nw.phi;
+  nw.surface.noalias() = nw.P * nw.phi_active;
   for (const Newton::VehicleBlock& blk : nw.blocks) {
     auto xz = bz.segment(blk.z0, blk.nz);
     xz = nw.yz.segment(blk.z0, blk.nz);
-    xz.noalias() += nw.gamma * (blk.E * nw.surface.segment(4 * blk.w0, 4 * blk.nw));
+    if (blk.on_deck) xz.noalias() += nw.gamma * (blk.E * nw.surface.segment(4 * blk.w0, 4 * blk.nw));
   }
   if (beam_ && W > 0) {
-    nw.dv.noalias() = nw.H * nw.phi;
+    nw.dv.noalias() = nw.H * nw.phi_active;
     b.segment(n_, n_) += nw.dv;
     b.head(n_) += nw.gamma * nw.dv;
   }
