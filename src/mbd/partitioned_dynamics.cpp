@@ -26,6 +26,7 @@ PartitionedDynamics::PartitionedDynamics(const Model& model, Partition partition
 void PartitionedDynamics::set_partition(Partition partition) {
   validate(model_, partition);
   partition_ = std::move(partition);
+  augmented_.configuration_kept = false;
 }
 
 NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRef& qi, const ConstVecRef& qdi) {
@@ -69,6 +70,17 @@ bool PartitionedDynamics::factor_reduced(double t) {
   const auto ni = static_cast<Eigen::Index>(ind.size());
   const auto m = static_cast<Eigen::Index>(dep.size());
   const bool current = jacobian_current_ && t == t_last_;
+  if (a.configuration_kept && a.kept_t == t && a.kept_from_velocity_factor == current && a.kept_q == state_.q) {
+    if (!a.kept_reduced) return false;
+    a.c_d = a.gamma;  // c depends on the velocities: Φ_d⁻¹ γ anew, with the same factor of Φ_d
+    if (current) {
+      detail::lu_solve_in_place(work_.lu, a.c_d, a.work_vector);
+    } else {
+      a.c_d = a.phi_d.solve(a.gamma);
+    }
+    return true;
+  }
+  a.configuration_kept = false;
   const Eigen::MatrixXd& phi_q = current ? work_.jacobian : a.phi_q;
   a.phi_i.resize(m, ni);
   for (Eigen::Index j = 0; j < ni; ++j) a.phi_i.col(j) = phi_q.col(ind[static_cast<std::size_t>(j)]);
@@ -90,10 +102,17 @@ bool PartitionedDynamics::factor_reduced(double t) {
   for (Eigen::Index k = 0; k < m; ++k) a.weighted_D.row(k) *= a.mass[dep[static_cast<std::size_t>(k)]];
   // (lazyProduct: coefficient by coefficient; the blocked product packs its operands, which for a
   // 15 × 6 by 6 × 15 product costs more than the arithmetic)
-  a.reduced_mass.noalias() = a.D.transpose().lazyProduct(a.weighted_D);
+  // Only the lower triangle: the Cholesky factorisation reads no other.
+  if (a.reduced_mass.rows() != ni) a.reduced_mass.setZero(ni, ni);  // (its upper triangle is never read)
+  a.reduced_mass.triangularView<Eigen::Lower>() = a.D.transpose().lazyProduct(a.weighted_D);
   for (Eigen::Index j = 0; j < ni; ++j) a.reduced_mass(j, j) += a.mass[ind[static_cast<std::size_t>(j)]];
   a.llt.compute(a.reduced_mass);
-  return a.llt.info() == Eigen::Success;
+  a.kept_reduced = a.llt.info() == Eigen::Success;
+  a.kept_q = state_.q;
+  a.kept_t = t;
+  a.kept_from_velocity_factor = current;
+  a.configuration_kept = true;
+  return a.kept_reduced;
 }
 
 void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& external, VecRef qddi) {

@@ -122,8 +122,11 @@ void VehicleState::jacobian(double t, const mbd::ConstVecRef& z, const mbd::Cons
     }
   }
   // State columns, with the road's values held (the contact point's motion along the beam,
-  // and along the road's profile, is left out of J).
-  for (Eigen::Index c = 0; c < nz; ++c) {
+  // and along the road's profile, is left out of J). The rates first: their configuration solve
+  // starts at the solved configuration and stays there, so the reduced mass matrix and its
+  // factor are kept (PartitionedDynamics); then the positions, each from the one before.
+  for (Eigen::Index k = 0; k < nz; ++k) {
+    const Eigen::Index c = k < ni ? ni + k : k - ni;
     zp = z;
     const double sigma = kRelativePerturbation * std::max(std::abs(z(c)), scales.state(c));
     zp(c) += sigma;

@@ -96,6 +96,15 @@ class PartitionedDynamics {
     Eigen::FullPivLU<Eigen::MatrixXd> phi_d;  // when the velocity solve's factor is stale
     Eigen::LLT<Eigen::MatrixXd> llt;
     Eigen::VectorXd gamma, c_d, force, reduced_rhs, residual_d;
+    // The configuration (q, t) that D, N_d D and the Cholesky factor were taken at, which of the
+    // two factors of Φ_d gave D, and whether the factorisation succeeded: they depend on q and t
+    // only, so a solve at the same configuration with other velocities (a difference quotient in
+    // a rate) keeps them.
+    bool configuration_kept = false;
+    bool kept_from_velocity_factor = false;
+    bool kept_reduced = false;
+    double kept_t = 0.0;
+    Eigen::VectorXd kept_q;
     Eigen::MatrixXd work_matrix;  // the in-place solves' work arrays
     Eigen::VectorXd work_vector;
   };
