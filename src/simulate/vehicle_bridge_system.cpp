@@ -145,7 +145,7 @@ void VehicleBridgeSystem::ensure(double t, const Vector& y) const {
   evaluate(t, y, nullptr);
 }
 
-void VehicleBridgeSystem::ensure_contacts(double t, const Vector& y) const {
+void VehicleBridgeSystem::ensure_contacts(double t, const ConstVectorRef& y) const {
   // (a full evaluation sets contacts_valid_ too)
   if (contacts_valid_ && cached_at(t, y)) return;
   if (!rigid_wheels_.empty()) {

@@ -48,17 +48,7 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
   // The contact points first (usually a cache hit: the stepper has just evaluated f here). A
   // refactorisation at a new γ on kept vehicle blocks needs only them, for the beam's shape
   // functions under the wheels; the accelerations are evaluated when a block is rebuilt.
-  if (!(contacts_valid_ && cached_at(t, y))) {
-    if (!rigid_wheels_.empty()) {
-      evaluate(t, y, nullptr);
-    } else {
-      evaluate_contacts(t, y);
-      cached_t_ = t;
-      cached_y_ = y;
-      cache_valid_ = false;
-      contacts_valid_ = true;
-    }
-  }
+  ensure_contacts(t, y);
   Vector& ydot = work_rates_[2];
   bool have_rates = false;
   const auto W = static_cast<Eigen::Index>(wheel_count_);

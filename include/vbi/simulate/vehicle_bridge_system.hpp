@@ -134,7 +134,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   // values only (events, positions and forces of probes, the partition check: no augmented solve
   // and no beam forces; with rigid wheels, whose forces come from the coupled solve, it is ensure()).
   void ensure(double t, const Vector& y) const;
-  void ensure_contacts(double t, const Vector& y) const;
+  void ensure_contacts(double t, const ConstVectorRef& y) const;
   /// The workspaces' evaluation (full or contacts only, see the flags) was at this (t, y).
   [[nodiscard]] bool cached_at(double t, const ConstVectorRef& y) const {
     return t == cached_t_ && y.size() == cached_y_.size() && y == cached_y_;
