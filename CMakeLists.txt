@@ -16,7 +16,7 @@ option(VBI_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev)" ${PROJECT
 # mostly GoogleTest macros and Eigen templates, and compiles in about half the instrumented -O1
 # time. The library and the CLI, where the tests spend their time and the physics is, keep the
 # preset's optimisation and instrumentation (ASan and UBSan work across mixed objects; Eigen's
-# allocator must match, tests/CMakeLists.txt). The debug
+# allocator must match, src/CMakeLists.txt). The debug
 # preset turns it on.
 option(VBI_TESTS_UNOPTIMISED "Compile the test sources at -O0 without sanitizers" OFF)
 

@@ -13,6 +13,13 @@ target_include_directories(vbi PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(vbi PUBLIC cxx_std_20)
+# With VBI_TESTS_UNOPTIMISED the tests are compiled without ASan and the library with it. Eigen
+# picks its allocator by __SANITIZE_ADDRESS__ (Memory.h: its own aligned malloc under ASan, the
+# system's otherwise), and a matrix allocated on one side and freed on the other aborts; so every
+# target that shares Eigen objects with libvbi takes one choice from its interface.
+if(VBI_TESTS_UNOPTIMISED)
+  target_compile_definitions(vbi PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=0)
+endif()
 target_compile_definitions(vbi PRIVATE VBI_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(vbi
   PUBLIC Eigen3::Eigen

@@ -19,11 +19,8 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
   target_link_libraries(vbi_${room}_tests PRIVATE vbi::vbi vbi_warnings GTest::gtest_main fmt::fmt
     nlohmann_json::nlohmann_json)
   if(VBI_TESTS_UNOPTIMISED)
-    # Eigen's allocator is chosen by __SANITIZE_ADDRESS__ (Memory.h: its own aligned malloc under
-    # ASan, the system's otherwise); the test TUs must free what the instrumented library
-    # allocated, so they take the library's choice.
+    # (Eigen's allocator then comes from libvbi's interface: src/CMakeLists.txt)
     target_compile_options(vbi_${room}_tests PRIVATE -O0 -fno-sanitize=all)
-    target_compile_definitions(vbi_${room}_tests PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=0)
   endif()
   if(room STREQUAL "output")  # reads history.h5 back with the HDF5 C library
     target_link_libraries(vbi_${room}_tests PRIVATE hdf5::hdf5 hdf5::hdf5_hl)

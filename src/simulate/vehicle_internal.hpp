@@ -49,6 +49,7 @@ struct VehicleBridgeSystem::Newton {
     Eigen::Index w0 = 0, nw = 0;  // first wheel, wheel count
     std::vector<bool> on_beam;    // its wheels' when A … Ds were taken
     bool on_deck = false;         // a wheel of it is on the beam now (E and G are then current)
+    Eigen::Index a0 = 0, na = 0;  // its entries in Newton::active (its wheels on the beam)
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::MatrixXd A, Bs, E, Ds, Cz, G, S;
     Eigen::VectorXd work;

@@ -88,7 +88,7 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
     blk.S.noalias() -= (gamma * gamma) * blk.A.bottomLeftCorner(ni, ni);
     blk.S.diagonal().array() += 1.0;
     blk.lu.compute(blk.S);
-    blk.on_deck = beam_ && std::any_of(on_beam, on_beam + wheels, [](bool b) { return b; });
+    blk.on_deck = std::any_of(on_beam, on_beam + wheels, [](bool b) { return b; });  // (false on a rigid bridge)
     if (blk.on_deck) {
       blk.E.resize(nz, 4 * wheels);
       blk.E.bottomRows(ni) = blk.lu.solve(blk.Bs.bottomRows(ni));
@@ -100,10 +100,14 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
   nw.jacobians_valid = true;
   // Beam response to each active contact force component and its surface values.
   nw.active.clear();
-  for (std::size_t j = 0; j < wheel_count_; ++j) {
-    if (!nw.on_beam[j]) continue;
-    nw.active.push_back(2 * static_cast<Eigen::Index>(j));
-    nw.active.push_back(2 * static_cast<Eigen::Index>(j) + 1);
+  for (Newton::VehicleBlock& blk : nw.blocks) {
+    blk.a0 = static_cast<Eigen::Index>(nw.active.size());
+    for (Eigen::Index j = blk.w0; j < blk.w0 + blk.nw; ++j) {
+      if (!nw.on_beam[static_cast<std::size_t>(j)]) continue;
+      nw.active.push_back(2 * j);
+      nw.active.push_back(2 * j + 1);
+    }
+    blk.na = static_cast<Eigen::Index>(nw.active.size()) - blk.a0;
   }
   const auto c2 = static_cast<Eigen::Index>(nw.active.size());
   nw.H.setZero(n_, c2);
@@ -133,12 +137,11 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
   }
   // I − (G P)_CC: each vehicle on the deck contributes its active rows.
   Eigen::MatrixXd m = Eigen::MatrixXd::Identity(c2, c2);
-  Eigen::Index row = 0;  // nw.active is ordered by wheel, the blocks too
   for (const Newton::VehicleBlock& blk : nw.blocks) {
     if (!blk.on_deck) continue;
     nw.gp.noalias() = blk.G * nw.P.middleRows(4 * blk.w0, 4 * blk.nw);
-    for (; row < c2 && nw.active[static_cast<std::size_t>(row)] < 2 * (blk.w0 + blk.nw); ++row) {
-      m.row(row) -= nw.gp.row(nw.active[static_cast<std::size_t>(row)] - 2 * blk.w0);
+    for (Eigen::Index a = blk.a0; a < blk.a0 + blk.na; ++a) {
+      m.row(a) -= nw.gp.row(nw.active[static_cast<std::size_t>(a)] - 2 * blk.w0);
     }
   }
   if (c2 > 0) nw.schur.compute(m);
@@ -170,7 +173,6 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
   // y_z = L⁻¹ (b_z + γ Bs s0) = L⁻¹ b_z + γ E s0; the Schur right-hand side (Ds s0 + Cz y_z)_C.
   auto bz = b.tail(size_ - 2 * n_);
   const auto c2 = static_cast<Eigen::Index>(nw.active.size());
-  Eigen::Index row = 0;
   for (Newton::VehicleBlock& blk : nw.blocks) {
     auto yz = nw.yz.segment(blk.z0, blk.nz);
     // L⁻¹ b: the rates from S (b2 + γ A21 b1), then the positions b1 + γ (rates).
@@ -186,9 +188,7 @@ void VehicleBridgeSystem::solve_newton(VectorRef b) {
     auto r = nw.rhs.segment(2 * blk.w0, 2 * blk.nw);
     r.noalias() = blk.Ds * s0;
     r.noalias() += blk.Cz * yz;
-    for (; row < c2 && nw.active[static_cast<std::size_t>(row)] < 2 * (blk.w0 + blk.nw); ++row) {
-      nw.phi_active[row] = nw.rhs[nw.active[static_cast<std::size_t>(row)]];
-    }
+    for (Eigen::Index a = blk.a0; a < blk.a0 + blk.na; ++a) nw.phi_active[a] = nw.rhs[nw.active[static_cast<std::size_t>(a)]];
   }
   if (c2 > 0) nw.phi_active = nw.schur.solve(nw.phi_active);
   // x_z = y_z + γ E (P φ).

@@ -36,13 +36,10 @@ TEST(VehicleNewton, StructuredSolveWithWheelsOnAndOffTheDeckEqualsTheDenseSystem
   const Eigen::Index n = system.beam_coordinates();
   const Eigen::Index size = y.size();
   const auto& model = system.model();
-  auto is_rate = [&](Eigen::Index j) {
+  auto is_rate = [&](Eigen::Index j) {  // y = [d | ḋ | z_0 | z_1 | ...], z_k = [q_i | q̇_i]
     if (j < 2 * n) return j >= n;
     for (std::size_t k = system.vehicle_count(); k-- > 0;) {
-      if (j >= model.offset(k)) {
-        const Eigen::Index end = k + 1 < system.vehicle_count() ? model.offset(k + 1) : size;
-        return j >= model.offset(k) + (end - model.offset(k)) / 2;
-      }
+      if (j >= model.offset(k)) return j >= model.offset(k) + model.vehicles()[k].ni;
     }
     return false;
   };
@@ -54,7 +51,6 @@ TEST(VehicleNewton, StructuredSolveWithWheelsOnAndOffTheDeckEqualsTheDenseSystem
   // rates: the Hertz overlap is about 2e-5 m, so the truncation error (inc/δ)² is 2e-9, and the
   // rounding error eps |f| / inc stays below 1e-6 of the contact stiffness's columns.
   Vector f0(size), fp(size), fm(size);
-  system.rhs(t, y, f0);
   Eigen::MatrixXd jacobian(size, size);
   for (Eigen::Index j = 0; j < size; ++j) {
     const double inc = is_rate(j) ? 1e-6 : 1e-9;
