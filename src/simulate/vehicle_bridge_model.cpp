@@ -30,16 +30,32 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
   Eigen::Index offset = 2 * n_;
   vehicles_.reserve(spec_.vehicles.size());
   for (const VehicleSpec& vs : spec_.vehicles) {
-    vehicles_.push_back(build_vehicle_model(vs));
+    mbd::State initial;
+    VehicleModel built = build_vehicle_model(vs, initial);
+    // An identical vehicle built before (a train's equal coaches) serves this one too; its
+    // initial state stays its own.
+    std::shared_ptr<const VehicleModel> shared;
+    for (const auto& earlier : vehicles_) {
+      if (same_vehicle_model(*earlier, built)) {
+        shared = earlier;
+        break;
+      }
+    }
+    if (!shared) {
+      shared = std::make_shared<const VehicleModel>(std::move(built));
+      ++distinct_models_;
+    }
+    vehicles_.push_back(std::move(shared));
+    initial_.push_back(std::move(initial));
     offsets_.push_back(offset);
     first_wheels_.push_back(wheel_count_);
-    offset += 2 * vehicles_.back().ni;
+    offset += 2 * vehicles_.back()->ni;
     wheel_count_ += vs.wheels.size();
   }
   size_ = offset;
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
-    for (std::size_t i = 0; i < vehicles_[k].wheels.size(); ++i) {
-      if (is_rigid(vehicles_[k].wheels[i].law)) rigid_wheels_.emplace_back(k, i);
+    for (std::size_t i = 0; i < vehicles_[k]->wheels.size(); ++i) {
+      if (is_rigid(vehicles_[k]->wheels[i].law)) rigid_wheels_.emplace_back(k, i);
     }
   }
   if (!rigid_wheels_.empty() &&
@@ -50,8 +66,8 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
         "model: use integrator.linear = \"dense\" with BDF, or the Adams method");
   }
   event_count_ = static_cast<int>(3 * wheel_count_);
-  for (const VehicleModel& v : vehicles_) {
-    for (const WheelSpec& w : v.wheels) event_count_ += w.traction == WheelTraction::FreeRolling ? 0 : 2;
+  for (const auto& v : vehicles_) {
+    for (const WheelSpec& w : v->wheels) event_count_ += w.traction == WheelTraction::FreeRolling ? 0 : 2;
   }
   set_tolerance_scales();
   set_probe_infos();
@@ -63,7 +79,7 @@ void VehicleBridgeModel::set_tolerance_scales() {
   scales_.resize(size_);
   if (beam_) scales_.head(2 * n_) = beam_->scales();
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
-    const Eigen::Index ni = vehicles_[k].ni;
+    const Eigen::Index ni = vehicles_[k]->ni;
     scales_.segment(offsets_[k], ni).setConstant(length_scale);
     scales_.segment(offsets_[k] + ni, ni).setConstant(rate_scale);
   }

@@ -54,8 +54,9 @@ VehicleBridgeSystem::VehicleBridgeSystem(std::shared_ptr<const VehicleBridgeMode
       rigid_wheels_(model_->rigid_wheels()),
       nodes_(model_->nodes()),
       newton_(std::make_unique<Newton>()) {
-  for (std::size_t k = 0; k < model_->vehicles().size(); ++k) {
-    vehicles_.push_back(std::make_unique<Vehicle>(model_->vehicles()[k], model_->offset(k), model_->first_wheel(k)));
+  for (std::size_t k = 0; k < model_->vehicle_count(); ++k) {
+    vehicles_.push_back(std::make_unique<Vehicle>(model_->vehicle(k), spec_.vehicles[k].name, model_->initial_state(k),
+                                                  model_->offset(k), model_->first_wheel(k)));
   }
   if (beam_) newton_->beam = std::make_unique<BeamDynamics::NewtonBlock>(*beam_);
   shapes_.resize(wheel_count_);

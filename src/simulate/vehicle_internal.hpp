@@ -25,8 +25,9 @@ namespace vbi {
 // One vehicle in a run (vbi/vehicle/vehicle_state.hpp), where the run's layout puts it, and the
 // coupling's state of its wheels.
 struct VehicleBridgeSystem::Vehicle : VehicleState {
-  Vehicle(const VehicleModel& m, Eigen::Index offset_in_y, std::size_t first_wheel_index)
-      : VehicleState(m), first_wheel(first_wheel_index), offset(offset_in_y), bracket(m.wheels.size(), 0) {}
+  Vehicle(const VehicleModel& m, const std::string& vehicle_name, const mbd::State& initial, Eigen::Index offset_in_y,
+          std::size_t first_wheel_index)
+      : VehicleState(m, vehicle_name, initial), first_wheel(first_wheel_index), offset(offset_in_y), bracket(m.wheels.size(), 0) {}
   const std::size_t first_wheel;  // global index of wheels[0]
   const Eigen::Index offset;      // of [q_i, q̇_i] in y
   std::vector<int> bracket;       // per wheel: the number of beam nodes at or behind the contact point

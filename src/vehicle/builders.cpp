@@ -72,6 +72,13 @@ class Assembly {
     return b;
   }
 
+  /// Moves the bodies from `first` on by dx along the road.
+  void shift_bodies(BodyIndex first, double dx) {
+    for (auto b = first; b < static_cast<BodyIndex>(spec_.model.bodies.size()); ++b) {
+      spec_.initial.q[mbd::coordinate_index(b, mbd::Coordinate::X)] += dx;
+    }
+  }
+
   [[nodiscard]] Vec2 position(BodyIndex b) const {
     return {spec_.initial.q[mbd::coordinate_index(b, mbd::Coordinate::X)],
             spec_.initial.q[mbd::coordinate_index(b, mbd::Coordinate::Y)]};
@@ -153,7 +160,10 @@ class Assembly {
   VehicleSpec spec_;
 };
 
-// One railcar into the assembly, its leading axle at x_lead; `prefix` "" or "car1.".
+// One railcar into the assembly, its leading axle at x_lead; `prefix` "" or "car1.". Built with
+// its leading axle at x = 0, then moved to x_lead: its links' lengths and its springs' points come
+// from the car's own geometry only, never from where it stands, so equal cars of a train are
+// equal to the last bit and share one model in a run.
 void add_railcar(Assembly& a, const RailcarParameters& p, double x_lead, const std::string& prefix) {
   require_positive(p.body_mass_kg, "body_mass");
   require_positive(p.body_pitch_inertia_kg_m2, "body_pitch_inertia");
@@ -184,7 +194,7 @@ void add_railcar(Assembly& a, const RailcarParameters& p, double x_lead, const s
     primary[k] = 0.5 * (secondary[k] + p.bogie_mass_kg * g);
     wheel_y[k] = a.wheel_centre_height(primary[k] + p.wheelset_mass_kg * g);
   }
-  const double bogie_x[2] = {x_lead - 0.5 * s, x_lead - 0.5 * s - S};
+  const double bogie_x[2] = {-0.5 * s, -0.5 * s - S};
   const double body_x = bogie_x[0] - d;
   const BodyIndex body = a.body(prefix + "body", p.body_mass_kg, p.body_pitch_inertia_kg_m2,
                                 Vec2(body_x, balanced_height(secondary, wheel_y)));
@@ -214,6 +224,7 @@ void add_railcar(Assembly& a, const RailcarParameters& p, double x_lead, const s
                  p.primary_stiffness_N_per_m, p.primary_damping_N_s_per_m, primary[k]);
   }
   for (int w = 0; w < 4; ++w) a.wheel(wheelsets[w], bogies[w / 2]);
+  a.shift_bodies(body, x_lead);
 }
 
 }  // namespace

@@ -50,9 +50,8 @@ void check_vehicle_spec(const VehicleSpec& v, std::size_t index) {
   }
 }
 
-VehicleModel build_vehicle_model(const VehicleSpec& vs) {
+VehicleModel build_vehicle_model(const VehicleSpec& vs, mbd::State& initial) {
   VehicleModel v;
-  v.name = vs.name;
   v.model = vs.model;
   v.wheels = vs.wheels;
   v.static_start = vs.static_start;
@@ -67,11 +66,11 @@ VehicleModel build_vehicle_model(const VehicleSpec& vs) {
         mbd::RelativeAngleConstraint{w.name + " lock", w.body, mbd::Vec2::Zero(), w.mount, mbd::Vec2::Zero(), angle});
   }
   mbd::validate(v.model);
-  v.initial = vs.initial;
-  mbd::check_coordinate_size(v.model, v.initial.q, "initial.q", "VehicleBridgeSystem");
-  v.initial.qd = Eigen::VectorXd::Zero(v.initial.q.size());
-  mbd::project_initial_conditions(v.model, 0.0, v.initial, v.newton);
-  const Eigen::MatrixXd phi_q = mbd::constraint_jacobian(v.model, v.initial.q, 0.0);
+  initial = vs.initial;
+  mbd::check_coordinate_size(v.model, initial.q, "initial.q", "VehicleBridgeSystem");
+  initial.qd = Eigen::VectorXd::Zero(initial.q.size());
+  mbd::project_initial_conditions(v.model, 0.0, initial, v.newton);
+  const Eigen::MatrixXd phi_q = mbd::constraint_jacobian(v.model, initial.q, 0.0);
   v.initial_partition = mbd::choose_partition(v.model, phi_q, v.rank_threshold);
   if (vs.initial_partition) {
     mbd::validate(v.model, *vs.initial_partition);
@@ -85,6 +84,18 @@ VehicleModel build_vehicle_model(const VehicleSpec& vs) {
   v.ni = static_cast<Eigen::Index>(v.initial_partition.independent.size());
   v.rigid_static_N_per_m = vehicle_load_N(v.model) / static_cast<double>(v.wheels.size()) / rigid_static_overlap_m;
   return v;
+}
+
+bool same_vehicle_model(const VehicleModel& a, const VehicleModel& b) {
+  const mbd::ForceElements& fa = a.model.forces;
+  const mbd::ForceElements& fb = b.model.forces;
+  return fa.user_forces.empty() && fb.user_forces.empty() && a.model.bodies == b.model.bodies &&
+         a.model.constraints == b.model.constraints && a.model.gravity_m_per_s2 == b.model.gravity_m_per_s2 &&
+         fa.springs == fb.springs && fa.rotational_springs == fb.rotational_springs &&
+         fa.applied_forces == fb.applied_forces && fa.applied_torques == fb.applied_torques && a.wheels == b.wheels &&
+         a.static_start == b.static_start && a.newton == b.newton && a.repartition == b.repartition &&
+         a.rank_threshold == b.rank_threshold && a.initial_partition == b.initial_partition && a.ni == b.ni &&
+         a.rigid_static_N_per_m == b.rigid_static_N_per_m;
 }
 
 double vehicle_load_N(const mbd::Model& model) {

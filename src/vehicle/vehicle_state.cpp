@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "vbi/mbd/geometry.hpp"
 #include "vbi/mbd/partition.hpp"
@@ -23,8 +24,8 @@ double& road_value(WheelContact& c, int k) {
 
 }  // namespace
 
-VehicleState::VehicleState(const VehicleModel& m)
-    : name(m.name),
+VehicleState::VehicleState(const VehicleModel& m, std::string vehicle_name, const mbd::State& initial)
+    : name(std::move(vehicle_name)),
       model(m.model),
       wheels(m.wheels),
       static_start(m.static_start),
@@ -33,7 +34,7 @@ VehicleState::VehicleState(const VehicleModel& m)
       rank_threshold(m.rank_threshold),
       ni(m.ni),
       rigid_static_N_per_m(m.rigid_static_N_per_m),
-      dynamics(std::make_unique<mbd::PartitionedDynamics>(m.model, m.initial_partition, m.initial, m.newton)),
+      dynamics(std::make_unique<mbd::PartitionedDynamics>(m.model, m.initial_partition, initial, m.newton)),
       external(Eigen::VectorXd::Zero(mbd::coordinate_count(m.model))),
       qddi(Eigen::VectorXd::Zero(m.ni)),
       contact(m.wheels.size()) {

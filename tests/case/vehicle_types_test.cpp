@@ -11,6 +11,7 @@
 #include <string>
 
 #include "vbi/case/load_case.hpp"
+#include "vbi/simulate/vehicle_bridge_model.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
 
 namespace vbi {
@@ -150,6 +151,46 @@ TEST(VehicleTypes, RailcarCountEqualsTheSameCarsGivenOneByOne) {
     EXPECT_EQ(ra.probes[i].min.value, rb.probes[i].min.value);
     EXPECT_EQ(ra.probes[i].max.value, rb.probes[i].max.value);
   }
+}
+
+// A train's equal cars share one built VehicleModel (bodies, joints, suspension, wheels, the
+// partition), each starting where it stands; a car that differs gets its own. The shipped ICE 3
+// has two kinds of car under its eight (47.8 t and 41.2 t bodies: the power cars differ from
+// the coaches only in length and overhang, which place a car and are not in its model).
+TEST(VehicleTypes, EqualCarsOfATrainShareOneVehicleModel) {
+  const CaseSpec counted = load_case_from_string(railcar_case(3), "a.toml");
+  const BeamModel beam = BeamModel::build(counted.beam);
+  const VehicleBridgeModel same(make_vehicle_simulation(counted, beam));
+  ASSERT_EQ(same.vehicle_count(), 3U);
+  EXPECT_EQ(same.distinct_vehicle_models(), 1U);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(same.vehicle_model_pointer(k), same.vehicle_model_pointer(0));
+    // Its own start: the leading axle k lengths behind the first (1e-12 m: rounding of the sums).
+    EXPECT_NEAR(same.initial_state(k).q[mbd::coordinate_index(3, mbd::Coordinate::X)],
+                -1.0 - 24.775 * static_cast<double>(k), 1e-12);
+  }
+
+  const std::string heavier = replace(car_keys, "47800 kg", "48800 kg");
+  const std::string text = std::string(bridge) + R"(
+[[vehicles]]
+name = "mixed"
+type = "train"
+start = "-1 m"
+speed = "250 km/h"
+radius = "0.46 m"
+[[vehicles.cars]])" + car_keys + "[[vehicles.cars]]" + heavier + "[[vehicles.cars]]" + car_keys;
+  const CaseSpec mixed_case = load_case_from_string(text, "b.toml");
+  const VehicleBridgeModel mixed(make_vehicle_simulation(mixed_case, beam));
+  EXPECT_EQ(mixed.distinct_vehicle_models(), 2U);
+  EXPECT_EQ(mixed.vehicle_model_pointer(2), mixed.vehicle_model_pointer(0));
+  EXPECT_NE(mixed.vehicle_model_pointer(1), mixed.vehicle_model_pointer(0));
+  EXPECT_EQ(mixed.vehicle(1).model.bodies[0].mass_kg, 48800.0);
+
+  const CaseSpec ice3 = load_case(std::string(VBI_SOURCE_DIR) + "/cases/trains/ice3.toml");
+  const BeamModel ice3_beam = BeamModel::build(ice3.beam);
+  const VehicleBridgeModel train(make_vehicle_simulation(ice3, ice3_beam));
+  ASSERT_EQ(train.vehicle_count(), 8U);
+  EXPECT_EQ(train.distinct_vehicle_models(), 2U);
 }
 
 TEST(VehicleTypes, BodiesOfACountedRailcarAreProbedByCar) {

@@ -39,7 +39,7 @@ TEST(VehicleNewton, StructuredSolveWithWheelsOnAndOffTheDeckEqualsTheDenseSystem
   auto is_rate = [&](Eigen::Index j) {  // y = [d | ḋ | z_0 | z_1 | ...], z_k = [q_i | q̇_i]
     if (j < 2 * n) return j >= n;
     for (std::size_t k = system.vehicle_count(); k-- > 0;) {
-      if (j >= model.offset(k)) return j >= model.offset(k) + model.vehicles()[k].ni;
+      if (j >= model.offset(k)) return j >= model.offset(k) + model.vehicle(k).ni;
     }
     return false;
   };

@@ -91,8 +91,9 @@ TEST(VehicleState, QuarterCarJacobianOnFlatGroundIsTheTwoMassModel) {
   basics.wheel = linear_wheel(kt, ct, 0.3);
   const VehicleSpec spec = build_quarter_car(basics, QuarterCarParameters{ms, mu, ks, cs});
   check_vehicle_spec(spec, 0);
-  const VehicleModel model = build_vehicle_model(spec);
-  VehicleState v(model);
+  mbd::State initial;
+  const VehicleModel model = build_vehicle_model(spec, initial);
+  VehicleState v(model, spec.name, initial);
   const Eigen::VectorXd z0 = v.pack();
   ASSERT_EQ(z0.size(), 2 * v.ni);
   // On flat rigid ground counted as deck (so that the road columns are taken): z = 0 under it.
@@ -168,9 +169,10 @@ TEST(VehicleState, MovingMassIsOneHeightDrivenAlongItsPathAndPressedByItsWeight)
   basics.wheel.law = HertzContact{K};
   const VehicleSpec spec =
       build_moving_mass(basics, MovingMassParameters{m, mbd::DrivingProfile::constant_rate(x0, v)}, 0.0);
-  const VehicleModel model = build_vehicle_model(spec);
+  mbd::State initial;
+  const VehicleModel model = build_vehicle_model(spec, initial);
   ASSERT_EQ(model.ni, 1);  // the height: x is driven, the angle held
-  VehicleState state(model);
+  VehicleState state(model, spec.name, initial);
   // Pressed by δ₀ = (m g / K)^(2/3): the Hertz force K δ₀^1.5 carries the weight.
   const Eigen::VectorXd z0 = state.pack();
   state.configure(0.0, z0);

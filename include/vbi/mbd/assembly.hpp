@@ -19,6 +19,7 @@ namespace vbi::mbd {
 struct NewtonOptions {
   double tolerance = 1e-10;  ///< converged when max_k |Phi_k| <= tolerance (m or rad)
   int max_iterations = 25;
+  friend bool operator==(const NewtonOptions&, const NewtonOptions&) = default;
 };
 
 struct NewtonReport {

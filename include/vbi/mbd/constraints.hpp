@@ -22,6 +22,7 @@ struct RevoluteJoint {
   Vec2 point_i_m = Vec2::Zero();
   BodyIndex body_j = ground;
   Vec2 point_j_m = Vec2::Zero();
+  friend bool operator==(const RevoluteJoint&, const RevoluteJoint&) = default;
 };
 
 /// Prismatic joint, 2 equations: point i slides on the line through point j with direction
@@ -35,6 +36,7 @@ struct TranslationalJoint {
   Vec2 point_j_m = Vec2::Zero();
   Vec2 axis_j = Vec2::Zero();
   double relative_angle_rad = 0.0;
+  friend bool operator==(const TranslationalJoint&, const TranslationalJoint&) = default;
 };
 
 /// Rigid massless link, 1 equation: (d.d - L^2) / (2 L) = 0 with d = r_Pi - r_Pj, which equals
@@ -47,6 +49,7 @@ struct DistanceConstraint {
   BodyIndex body_j = ground;
   Vec2 point_j_m = Vec2::Zero();
   double distance_m = 0.0;
+  friend bool operator==(const DistanceConstraint&, const DistanceConstraint&) = default;
 };
 
 /// One coordinate of a body held at a prescribed f(t), 1 equation: q_k - f(t) = 0.
@@ -56,6 +59,7 @@ struct AbsoluteConstraint {
   BodyIndex body = ground;
   Coordinate coordinate = Coordinate::X;
   DrivingProfile profile;
+  friend bool operator==(const AbsoluteConstraint&, const AbsoluteConstraint&) = default;
 };
 
 /// A body point moved along a global direction, 1 equation: d . r_P - f(t) = 0 (d unit): the
@@ -66,6 +70,7 @@ struct DrivingConstraint {
   Vec2 point_m = Vec2::Zero();
   Vec2 direction = Vec2::Zero();
   DrivingProfile profile;
+  friend bool operator==(const DrivingConstraint&, const DrivingConstraint&) = default;
 };
 
 /// Relative rotation held fixed, 1 equation: phi_i - phi_j - angle_rad = 0 (body j may be the
@@ -80,6 +85,7 @@ struct RelativeAngleConstraint {
   BodyIndex body_j = ground;
   Vec2 point_j_m = Vec2::Zero();
   double angle_rad = 0.0;
+  friend bool operator==(const RelativeAngleConstraint&, const RelativeAngleConstraint&) = default;
 };
 
 using Constraint = std::variant<RevoluteJoint, TranslationalJoint, DistanceConstraint, AbsoluteConstraint,

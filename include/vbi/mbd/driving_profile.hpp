@@ -18,6 +18,7 @@ namespace vbi::mbd {
 struct AccelerationSegment {
   double start_time_s = 0.0;
   double acceleration = 0.0;  ///< f'' from start_time_s on (m/s^2 or rad/s^2)
+  friend bool operator==(const AccelerationSegment&, const AccelerationSegment&) = default;
 };
 
 struct DrivingProfile {
@@ -37,6 +38,7 @@ struct DrivingProfile {
   [[nodiscard]] double acceleration(double t) const;
   /// Times where f'' jumps (segment starts).
   [[nodiscard]] std::vector<double> breakpoints() const;
+  friend bool operator==(const DrivingProfile&, const DrivingProfile&) = default;
 };
 
 /// Throws std::invalid_argument naming `where` when values are not finite or start times are

@@ -24,6 +24,7 @@ struct SpringDamperActuator {
   double stiffness_N_per_m = 0.0;
   double damping_N_s_per_m = 0.0;
   double actuator_force_N = 0.0;
+  friend bool operator==(const SpringDamperActuator&, const SpringDamperActuator&) = default;
 };
 
 /// Rotational spring-damper between body i and body j (or ground), theta = phi_i - phi_j:
@@ -35,6 +36,7 @@ struct RotationalSpringDamper {
   double free_angle_rad = 0.0;
   double stiffness_N_m_per_rad = 0.0;
   double damping_N_m_s_per_rad = 0.0;
+  friend bool operator==(const RotationalSpringDamper&, const RotationalSpringDamper&) = default;
 };
 
 /// A constant force with fixed global direction at a body point.
@@ -43,6 +45,7 @@ struct AppliedForce {
   BodyIndex body = ground;
   Vec2 point_m = Vec2::Zero();
   Vec2 force_N = Vec2::Zero();
+  friend bool operator==(const AppliedForce&, const AppliedForce&) = default;
 };
 
 /// A constant torque on a body.
@@ -50,6 +53,7 @@ struct AppliedTorque {
   std::string name;
   BodyIndex body = ground;
   double torque_N_m = 0.0;
+  friend bool operator==(const AppliedTorque&, const AppliedTorque&) = default;
 };
 
 /// Arguments of a user force: time, q and q' (3 nb each).

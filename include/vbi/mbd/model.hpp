@@ -20,6 +20,7 @@ struct Body {
   std::string name;
   double mass_kg = 0.0;
   double inertia_kg_m2 = 0.0;  ///< polar moment of inertia about the centre of mass
+  friend bool operator==(const Body&, const Body&) = default;
 };
 
 struct Model {

@@ -29,6 +29,7 @@ namespace vbi::mbd {
 struct RepartitionPolicy {
   double min_relative_pivot_ratio = 0.1;
   int max_newton_iterations = 5;
+  friend bool operator==(const RepartitionPolicy&, const RepartitionPolicy&) = default;
 };
 
 /// The paper's Adams–Moulton with a fixed-point corrector; the mechanism's states carry no

@@ -46,7 +46,16 @@ class VehicleBridgeModel {
   /// Null for a rigid bridge.
   [[nodiscard]] const BeamDynamics* beam() const { return beam_.get(); }
   [[nodiscard]] const Road& road() const { return *road_; }
-  [[nodiscard]] const std::vector<VehicleModel>& vehicles() const { return vehicles_; }
+  [[nodiscard]] std::size_t vehicle_count() const { return vehicles_.size(); }
+  /// Vehicle k's model; identical vehicles (same_vehicle_model) share one.
+  [[nodiscard]] const VehicleModel& vehicle(std::size_t k) const { return *vehicles_.at(k); }
+  [[nodiscard]] const std::shared_ptr<const VehicleModel>& vehicle_model_pointer(std::size_t k) const {
+    return vehicles_.at(k);
+  }
+  /// How many distinct vehicle models the run holds (eight equal coaches: one).
+  [[nodiscard]] std::size_t distinct_vehicle_models() const { return distinct_models_; }
+  /// Vehicle k's own start: its spec's initial state at rest, projected onto its constraints.
+  [[nodiscard]] const mbd::State& initial_state(std::size_t k) const { return initial_.at(k); }
   /// Where vehicle k's z = [q_i, q̇_i] starts in y.
   [[nodiscard]] Eigen::Index offset(std::size_t k) const { return offsets_.at(k); }
   /// The global index of vehicle k's first wheel (wheels are numbered vehicle by vehicle).
@@ -74,7 +83,9 @@ class VehicleBridgeModel {
   VehicleSimulationSpec spec_;
   std::unique_ptr<BeamDynamics> beam_;
   std::unique_ptr<Road> road_;
-  std::vector<VehicleModel> vehicles_;
+  std::vector<std::shared_ptr<const VehicleModel>> vehicles_;
+  std::vector<mbd::State> initial_;
+  std::size_t distinct_models_ = 0;
   std::vector<Eigen::Index> offsets_;
   std::vector<std::size_t> first_wheels_;
   int n_ = 0;

@@ -35,6 +35,7 @@ struct HertzContact {
   [[nodiscard]] double stiffness_N_per_m(double overlap_m) const { return 1.5 * constant_N_per_m1_5 * std::sqrt(overlap_m); }
   [[nodiscard]] double potential_J(double overlap_m) const { return 0.4 * constant_N_per_m1_5 * std::pow(overlap_m, 2.5); }
   [[nodiscard]] double overlap_under_m(double load_N) const { return std::pow(load_N / constant_N_per_m1_5, 2.0 / 3.0); }
+  friend bool operator==(const HertzContact&, const HertzContact&) = default;
 };
 
 /// N = k δ.
@@ -45,6 +46,7 @@ struct LinearContact {
   [[nodiscard]] double stiffness_N_per_m(double /*overlap_m*/) const { return spring_N_per_m; }
   [[nodiscard]] double potential_J(double overlap_m) const { return 0.5 * spring_N_per_m * overlap_m * overlap_m; }
   [[nodiscard]] double overlap_under_m(double load_N) const { return load_N / spring_N_per_m; }
+  friend bool operator==(const LinearContact&, const LinearContact&) = default;
 };
 
 /// δ = 0 held by a constraint: no force law of its own (the coupled solve gives N), no stored
@@ -55,6 +57,7 @@ struct RigidContact {
   [[nodiscard]] double stiffness_N_per_m(double /*overlap_m*/) const { return 0.0; }
   [[nodiscard]] double potential_J(double /*overlap_m*/) const { return 0.0; }
   [[nodiscard]] double overlap_under_m(double /*load_N*/) const { return 0.0; }
+  friend bool operator==(const RigidContact&, const RigidContact&) = default;
 };
 
 using NormalContactLaw = std::variant<HertzContact, LinearContact, RigidContact>;

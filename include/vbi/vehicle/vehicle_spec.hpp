@@ -43,6 +43,7 @@ struct WheelSpec {
   double slip_velocity_m_per_s = 1e-3;  ///< v_ε of the friction regularisation
   double drive_torque_N_m = 0.0;       ///< Torque: + drives forward (+x)
   mbd::BodyIndex mount = 0;            ///< body the lock / torque reacts on
+  friend bool operator==(const WheelSpec&, const WheelSpec&) = default;
 };
 
 struct VehicleSpec {

@@ -36,8 +36,9 @@ struct VehicleJacobianScales {
 };
 
 struct VehicleState {
-  /// Views `m`, which must outlive the state.
-  explicit VehicleState(const VehicleModel& m);
+  /// Views `m`, which must outlive the state (and may serve other vehicles too); the vehicle
+  /// called `name` starts at `initial`, a configuration of m.model on its constraints.
+  VehicleState(const VehicleModel& m, std::string name, const mbd::State& initial);
 
   /// z → the configuration and velocities (the dependent coordinates solved).
   void configure(double t, const mbd::ConstVecRef& z);
@@ -60,7 +61,7 @@ struct VehicleState {
   void jacobian(double t, const mbd::ConstVecRef& z, const mbd::ConstVecRef& zdot, const VehicleJacobianScales& scales,
                 bool drive, Eigen::MatrixXd& A, Eigen::MatrixXd& Bs, Eigen::MatrixXd& Cz, Eigen::MatrixXd& Ds);
 
-  const std::string& name;
+  const std::string name;
   const mbd::Model& model;
   const std::vector<WheelSpec>& wheels;
   const bool static_start;
