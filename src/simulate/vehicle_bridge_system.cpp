@@ -231,8 +231,29 @@ Discontinuity VehicleBridgeSystem::event_discontinuity(const std::vector<int>& f
   return kink ? Discontinuity::Kink : Discontinuity::Jump;
 }
 
+// A jump at an event changes the Jacobians of the vehicles whose wheels it concerns (a contact
+// that opened or closed, a wheel onto or off the beam); the others' are as good as before it, so
+// the Rebuild that the integrator asks for after the restart takes only theirs anew. Sliding
+// starting or stopping, and rigid wheels (one coupled solve), invalidate every block.
+void VehicleBridgeSystem::mark_stale_jacobians(const std::vector<int>& found) const {
+  Newton& nw = *newton_;
+  bool all = !rigid_wheels_.empty() || nw.blocks.size() != vehicles_.size();
+  for (std::size_t e = 3 * wheel_count_; e < found.size(); ++e) all = all || found[e] != 0;
+  if (all) {
+    nw.jacobians_valid = false;
+    return;
+  }
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const Vehicle& v = *vehicles_[k];
+    for (std::size_t e = 3 * v.first_wheel; e < 3 * (v.first_wheel + v.wheels.size()); ++e) {
+      if (found.at(e) != 0) nw.blocks[k].stale = true;
+    }
+  }
+  nw.event_rebuild = true;
+}
+
 void VehicleBridgeSystem::on_event(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) {
-  if (event_discontinuity(found) == Discontinuity::Jump) newton_->jacobians_valid = false;
+  if (event_discontinuity(found) == Discontinuity::Jump) mark_stale_jacobians(found);
   ensure_contacts(t, y);
   std::size_t e = 0;
   for (const auto& v : vehicles_) {

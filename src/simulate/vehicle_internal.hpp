@@ -50,6 +50,7 @@ struct VehicleBridgeSystem::Newton {
     Eigen::Index w0 = 0, nw = 0;  // first wheel, wheel count
     std::vector<bool> on_beam;    // its wheels' when A … Ds were taken
     bool on_deck = false;         // a wheel of it is on the beam now (E and G are then current)
+    bool stale = false;           // an event changed its Jacobian: rebuilt at the next setup
     Eigen::Index a0 = 0, na = 0;  // its entries in Newton::active (its wheels on the beam)
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::MatrixXd A, Bs, E, Ds, Cz, G, S;
@@ -59,6 +60,8 @@ struct VehicleBridgeSystem::Newton {
   // False after anything that changes the vehicles' Jacobians other than their motion: an event
   // that is not a node crossing, a repartition, a recovery.
   bool jacobians_valid = false;
+  // The next setup follows an event's jump that made only the `stale` blocks' Jacobians invalid.
+  bool event_rebuild = false;
   Eigen::PartialPivLU<Eigen::MatrixXd> schur;  // of I − G P in the active rows and columns (2c × 2c)
   Eigen::MatrixXd gp;                          // one vehicle's rows of G P (work array)
   std::vector<BeamDynamics::Shape> shapes;

@@ -42,7 +42,10 @@ void VehicleBridgeSystem::vehicle_jacobian(Vehicle& v, double t, const ConstVect
 // the deck needs only its own L.
 void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, double gamma, NewtonSetup setup) {
   Newton& nw = *newton_;
-  const bool rebuild = setup == NewtonSetup::Rebuild || !nw.jacobians_valid || nw.blocks.size() != vehicles_.size();
+  // A Rebuild right after an event's jump takes only the blocks the event made stale (mark_stale_jacobians).
+  const bool rebuild = (setup == NewtonSetup::Rebuild && !nw.event_rebuild) || !nw.jacobians_valid ||
+                       nw.blocks.size() != vehicles_.size();
+  nw.event_rebuild = false;
   nw.gamma = gamma;
   if (beam_) newton_->beam->prepare(gamma);
   // The contact points first (usually a cache hit: the stepper has just evaluated f here). A
@@ -66,7 +69,8 @@ void VehicleBridgeSystem::prepare_newton(double t, const ConstVectorRef& y, doub
     const auto wheels = static_cast<Eigen::Index>(v.wheels.size());
     const auto on_beam = nw.on_beam.begin() + static_cast<std::ptrdiff_t>(v.first_wheel);
     const bool same_contacts = std::equal(blk.on_beam.begin(), blk.on_beam.end(), on_beam, on_beam + wheels);
-    if (rebuild || blk.A.rows() != nz || !same_contacts) {
+    if (rebuild || blk.stale || blk.A.rows() != nz || !same_contacts) {
+      blk.stale = false;
       blk.z0 = v.offset - 2 * n_;
       blk.nz = nz;
       blk.w0 = static_cast<Eigen::Index>(v.first_wheel);

@@ -193,6 +193,48 @@ radius = "0.46 m"
   EXPECT_EQ(train.distinct_vehicle_models(), 2U);
 }
 
+// After an event of one car (its wheels onto the deck), the structured Newton solve retakes
+// that car's Jacobian only and keeps the others' (VehicleBridgeSystem::mark_stale_jacobians).
+// The Newton matrix is an iteration matrix: the answer must stay the converged one. Two coaches
+// cross, the second entering while the first is on the deck; the reference is the dense
+// difference-quotient Jacobian of the whole system, retaken at every setup. Both at rtol = atol
+// = 1e-6. Measured: the deflection's peak 1.8e-6 apart, the contact force's 1.4e-5 (its peak at
+// the wheel's entry converges slowest); retaking every car's Jacobian instead moves them by 2e-8.
+// Bound 1e-4 of each probe's peak: a hundred times rtol, the global error such a run may
+// gather over its ~10⁴ steps. (A kept block that no longer fits, of the wrong size or with the
+// wrong wheels on the deck, stalls the Newton iteration and fails the run or the status check.)
+TEST(VehicleTypes, KeptJacobiansOfCarsAnEventDidNotTouchGiveTheDenseSolvesAnswer) {
+  const std::string probes = R"(
+[[probes]]
+name = "midspan"
+x = "10 m"
+[[probes]]
+name = "car2_axle1"
+quantity = "contact_force"
+vehicle = "coach"
+wheel = "car2.wheelset1"
+)";
+  const CaseSpec c = load_case_from_string(railcar_case(2) + probes, "two.toml");
+  const BeamModel beam = BeamModel::build(c.beam);
+  VehicleSimulationSpec structured = make_vehicle_simulation(c, beam);
+  structured.t_end_s = 0.7;  // car 2 enters at 0.36 s with car 1 on the deck; car 1 leaves at 0.6 s
+  structured.integrator.rtol = 1e-6;
+  structured.integrator.atol = 1e-6;
+  VehicleSimulationSpec dense = structured;
+  dense.integrator.linear = LinearSolverKind::DenseDifferenceQuotient;
+  ASSERT_EQ(structured.integrator.linear, LinearSolverKind::SystemProvided);
+  const RunSummary a = run_vehicle_simulation(structured, nullptr);
+  const RunSummary b = run_vehicle_simulation(dense, nullptr);
+  ASSERT_EQ(a.status, RunStatus::Ok) << a.message;
+  ASSERT_EQ(b.status, RunStatus::Ok) << b.message;
+  ASSERT_EQ(a.probes.size(), 2U);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double peak = std::max(std::abs(b.probes[i].max.value), std::abs(b.probes[i].min.value));
+    EXPECT_NEAR(a.probes[i].max.value, b.probes[i].max.value, 1e-4 * peak) << "probe " << i;
+    EXPECT_NEAR(a.probes[i].min.value, b.probes[i].min.value, 1e-4 * peak) << "probe " << i;
+  }
+}
+
 TEST(VehicleTypes, BodiesOfACountedRailcarAreProbedByCar) {
   const std::string text = railcar_case(2) + R"(
 [[probes]]

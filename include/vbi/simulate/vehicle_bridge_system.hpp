@@ -147,6 +147,7 @@ class VehicleBridgeSystem final : public CoupledSystem {
   void kinematics(Vehicle& v) const;
   void surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index, WheelContact& c) const;
   /// Difference quotients of one vehicle's ż and contact forces at the last evaluation.
+  void mark_stale_jacobians(const std::vector<int>& found) const;
   void vehicle_jacobian(Vehicle& v, double t, const ConstVectorRef& z, const ConstVectorRef& zdot,
                         Eigen::MatrixXd& a, Eigen::MatrixXd& bs, Eigen::MatrixXd& cz, Eigen::MatrixXd& ds) const;
   /// Rigid wheels: their normal forces from the coupled acceleration balance of the beam and
