@@ -254,7 +254,8 @@ void CoupledRunImpl::refine_extremes(double t_now) {
           t_prev_, t_now, tr.last_rate, r_now);
       integrator_.dense_output(ts, 0, ys_);
       integrator_.dense_output(ts, 1, ds_);
-      tr.offer(ts, system_.probe(i, ts, ys_, ds_), system_.loaded(ts, ys_));
+      const double v = system_.probe(i, ts, ys_, ds_);
+      tr.offer(ts, v, tr.beats_window(v) && system_.loaded(ts, ys_));
     }
     tr.last_rate = r_now;
     tr.has_rate = has && (!needs_second || have_second);

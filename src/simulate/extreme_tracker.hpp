@@ -27,6 +27,10 @@ struct ExtremeTracker {
       if (v < window_min.value) window_min = {v, t};
     }
   }
+  /// Would v, offered in the window, change a window extreme? When not, whether it lies in the
+  /// window changes nothing, and the caller need not find out (a vehicle run configures every
+  /// vehicle to know whether a wheel is on the deck).
+  [[nodiscard]] bool beats_window(double v) const { return v > window_max.value || v < window_min.value; }
   /// Could a value in [v − spread, v + spread] change an extreme?
   [[nodiscard]] bool could_change(double v, double spread, bool in_window) const {
     if (v + spread > max.value || v - spread < min.value) return true;
