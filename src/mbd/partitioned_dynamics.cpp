@@ -36,10 +36,27 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
                                  "partition has {} independent coordinates",
                                  qi.size(), qdi.size(), ni));
   }
+  // The same (t, q_i) as the last solve: its dependent coordinates stand (Newton from the warm
+  // start would return them; a Jacobian's rate columns ask for them again and again).
+  bool same = has_last_ && t == t_last_;
+  for (Eigen::Index j = 0; same && j < ni; ++j) same = state_.q[partition_.independent[static_cast<std::size_t>(j)]] == qi[j];
+  if (same) {
+    scatter(qdi, partition_.independent, state_.qd);
+    augmented_.valid = false;
+    if (!jacobian_current_) {
+      solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_, /*terms_current=*/false);
+      jacobian_current_ = true;
+    } else {
+      solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_, /*terms_current=*/true);
+    }
+    return {0, 0.0};
+  }
   Eigen::VectorXd& q = q_work_;
-  q = state_.q;  // dependent entries: the warm start
-  if (extrapolate_ && has_last_ && t != t_last_) {
-    for (const Eigen::Index k : partition_.dependent) q[k] += state_.qd[k] * (t - t_last_);
+  const State& start = anchored_ ? anchor_ : state_;
+  const double t_start = anchored_ ? anchor_t_ : t_last_;
+  q = start.q;  // dependent entries: the warm start
+  if (extrapolate_ && (anchored_ || has_last_) && t != t_start) {
+    for (const Eigen::Index k : partition_.dependent) q[k] += start.qd[k] * (t - t_start);
   }
   scatter(qi, partition_.independent, q);
   augmented_.valid = false;
@@ -53,6 +70,12 @@ NewtonReport PartitionedDynamics::solve_configuration(double t, const ConstVecRe
   solve_dependent_velocities(model_, partition_, t, state_.q, state_.qd, work_, /*terms_current=*/true);
   jacobian_current_ = true;
   return report;
+}
+
+void PartitionedDynamics::anchor_warm_start() {
+  anchor_ = state_;
+  anchor_t_ = t_last_;
+  anchored_ = true;
 }
 
 double PartitionedDynamics::dependent_pivot_ratio(double t) const {

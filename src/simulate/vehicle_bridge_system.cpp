@@ -72,6 +72,9 @@ VehicleBridgeSystem::VehicleBridgeSystem(std::shared_ptr<const VehicleBridgeMode
         "too soft): check the masses and the spring stiffnesses [{}]",
         model_->total_weight_N(), e.what()));
   }
+  // The warm starts of the configuration solves anchored at the start (after_step moves them).
+  ensure_contacts(0.0, initial_);
+  for (auto& vp : vehicles_) vp->dynamics->anchor_warm_start();
 }
 
 const mbd::Model& VehicleBridgeSystem::vehicle_model(std::size_t k) const { return vehicles_.at(k)->model; }
@@ -302,6 +305,9 @@ bool VehicleBridgeSystem::after_step(double t, Vector& y, RunSummary& summary) {
   ensure_contacts(t, y);  // the root functions have seen the accepted state: usually a cache hit
   for (auto& vp : vehicles_) {
     Vehicle& v = *vp;
+    // The next step's configuration solves start here, whatever is evaluated in between (probes,
+    // samples, root searches): a run's answer does not depend on what it is asked to report.
+    v.dynamics->anchor_warm_start();
     const int iterations = v.dynamics->max_newton_iterations();
     v.dynamics->reset_newton_monitor();
     // The usual step: the factor of the velocity solve at this configuration shows the current

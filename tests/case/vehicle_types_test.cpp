@@ -235,6 +235,73 @@ wheel = "car2.wheelset1"
   }
 }
 
+// What a run reports must not change what it computes: the configuration solves start from
+// the last accepted step (PartitionedDynamics::anchor_warm_start), not from the last
+// evaluation, so more probes (an acceleration probe refines its extremes, a body probe solves
+// its car) and more history samples leave every other result unchanged to the last bit. Before
+// this rule the 3-span case took 2 020 or 2 196 steps depending on whether a refined extreme
+// asked if the deck was loaded, and the two coaches below fail it.
+TEST(VehicleTypes, WhatARunReportsChangesNothingItComputes) {
+  const auto check = [](const std::string& name, const std::string& shipped, const std::string& more_samples,
+                        const std::string& extra_probes) {
+    const CaseSpec a = load_case_from_string(shipped, "a.toml");
+    const CaseSpec b = load_case_from_string(more_samples + extra_probes, "b.toml");
+    const auto run = [](const CaseSpec& c) {
+      const BeamModel beam = BeamModel::build(c.beam);
+      return run_vehicle_simulation(make_vehicle_simulation(c, beam), nullptr);
+    };
+    const RunSummary ra = run(a), rb = run(b);
+    ASSERT_EQ(ra.status, RunStatus::Ok) << name << ": " << ra.message;
+    ASSERT_EQ(rb.status, RunStatus::Ok) << name << ": " << rb.message;
+    ASSERT_EQ(rb.probes.size(), ra.probes.size() + 2) << name;
+    EXPECT_EQ(ra.stats.steps, rb.stats.steps) << name;
+    for (std::size_t i = 0; i < ra.probes.size(); ++i) {
+      EXPECT_EQ(ra.probes[i].max.value, rb.probes[i].max.value) << name << " probe " << i;
+      EXPECT_EQ(ra.probes[i].max.t_s, rb.probes[i].max.t_s) << name << " probe " << i;
+      EXPECT_EQ(ra.probes[i].min.value, rb.probes[i].min.value) << name << " probe " << i;
+      EXPECT_EQ(ra.probes[i].min.t_s, rb.probes[i].min.t_s) << name << " probe " << i;
+    }
+  };
+  std::ifstream in(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_vehicle.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string half_car = text.str();
+  check("3-span half car", half_car, replace(half_car, "after_exit = \"0.5 s\"", "after_exit = \"0.5 s\"\nsamples = 1733"),
+        R"(
+[[probes]]
+name = "extra_acc"
+quantity = "acceleration"
+x = "7 m"
+[[probes]]
+name = "extra_body"
+quantity = "ay"
+body = "sprung"
+)");
+  const std::string probes = R"(
+[[probes]]
+name = "midspan"
+x = "10 m"
+[[probes]]
+name = "car2_axle1"
+quantity = "contact_force"
+vehicle = "coach"
+wheel = "car2.wheelset1"
+)";
+  const std::string coaches = replace(railcar_case(2), "t_end = \"0.3 s\"", "t_end = \"0.7 s\"") + probes;
+  check("two coaches", coaches, replace(coaches, "t_end = \"0.7 s\"", "t_end = \"0.7 s\"\nsamples = 1733"),
+        R"(
+[[probes]]
+name = "extra_acc"
+quantity = "acceleration"
+x = "7 m"
+[[probes]]
+name = "extra_body"
+quantity = "ay"
+vehicle = "coach"
+body = "car1.body"
+)");
+}
+
 TEST(VehicleTypes, BodiesOfACountedRailcarAreProbedByCar) {
   const std::string text = railcar_case(2) + R"(
 [[probes]]

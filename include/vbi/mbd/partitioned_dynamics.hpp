@@ -41,6 +41,12 @@ class PartitionedDynamics {
   /// q_d + q'_d (t - t_last), instead of the last solution itself: a vehicle driving at speed
   /// moves ~v h in one step, far from where the dependent coordinates last were. Off by default.
   void extrapolate_warm_start(bool on) { extrapolate_ = on; }
+  /// From now on Newton starts from the configuration of the last solve (extrapolated as above),
+  /// not from whatever was solved after it, until the next call. The configuration solved for
+  /// (t, q_i) is then a function of (t, q_i) and this anchor only: evaluations in between (a
+  /// probe, an output sample, a Jacobian column) change no later result, not even by rounding.
+  /// A coupled run anchors at each accepted step.
+  void anchor_warm_start();
 
   /// Step 5: q_i, q'_i (independent_count() each) -> full q and q'. Throws ConstraintSolveError.
   /// Newton starts from the last solution (extrapolated, see extrapolate_warm_start).
@@ -115,6 +121,9 @@ class PartitionedDynamics {
   Eigen::VectorXd q_work_;
   double t_last_ = 0.0;
   bool has_last_ = false;
+  State anchor_;  // the warm start's origin once anchored (anchor_warm_start)
+  double anchor_t_ = 0.0;
+  bool anchored_ = false;
   bool jacobian_current_ = false;
   bool extrapolate_ = false;
 };
