@@ -34,7 +34,7 @@ const Rows& rough_rows() {
   static const bool filled = [] {
     const vbi::CaseSpec spec =
         vbi::load_case(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_rough.toml", {"output.samples=20000"});
-    const vbi::BeamModel beam = vbi::BeamModel::build(spec.beam);
+    const auto beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(spec.beam));
     (void)vbi::run_vehicle_simulation(vbi::make_vehicle_simulation(spec, beam), &rows);
     return true;
   }();

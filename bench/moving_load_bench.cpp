@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,7 +35,7 @@ double exact_if(double speed) {
 
 vbi::RunSummary run_case(const std::vector<std::string>& overrides) {
   const vbi::CaseSpec spec = vbi::load_case(case_path(), overrides);
-  const vbi::BeamModel beam = vbi::BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(spec.beam));
   return vbi::run_simulation(vbi::make_simulation(spec, beam), nullptr);
 }
 
@@ -77,7 +78,7 @@ BENCHMARK(SweepFiftySpeeds32Elements)->Unit(benchmark::kMillisecond)->Iterations
 
 vbi::SimulationSpec case_simulation(const std::string& path, const std::vector<std::string>& overrides) {
   const vbi::CaseSpec spec = vbi::load_case(path, overrides);
-  return vbi::make_simulation(spec, vbi::BeamModel::build(spec.beam));
+  return vbi::make_simulation(spec, std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(spec.beam)));
 }
 
 // integrator.method = "exact" on the Table 1 case at 32 elements, α = 0.5: the run alone, its
@@ -135,7 +136,7 @@ int growth_table() {
     d.supports = {{vbi::SupportKind::Pinned, {}}, {vbi::SupportKind::Roller, {}}};
     d.modal_damping = vbi::ModalDampingRatios{1, 2, 0.01, 0.01};
     vbi::SimulationSpec s;
-    s.beam = vbi::BeamModel::build(d);
+    s.beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(d));
     s.load.path = {0.0, 80.0, 0.0};
     for (int i = 0; i < axles; ++i) s.load.forces.push_back({-2.5 * i, 170e3});
     s.integrator.method = vbi::IntegrationMethod::Exact;

@@ -25,7 +25,7 @@ std::string case_path(const char* name) { return std::string(VBI_SOURCE_DIR) + "
 
 vbi::RunSummary run_case(const char* name, const std::vector<std::string>& overrides) {
   const vbi::CaseSpec spec = vbi::load_case(case_path(name), overrides);
-  const vbi::BeamModel beam = vbi::BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(spec.beam));
   return vbi::run_vehicle_simulation(vbi::make_vehicle_simulation(spec, beam), nullptr);
 }
 

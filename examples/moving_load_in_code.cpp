@@ -4,6 +4,7 @@
 // they agree to the 8-element discretisation error.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "vbi/analytic/moving_force_series.hpp"
@@ -37,7 +38,7 @@ int main() {
   const vbi::analytic::SimplySupportedBeam exact_beam{L, EI, m};
   const double v = exact_beam.speed_for_parameter(0.5);
   vbi::SimulationSpec spec;
-  spec.beam = vbi::BeamModel::build(beam);
+  spec.beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(beam));
   spec.load.kind = vbi::MovingSystemKind::Forces;
   spec.load.path = {0.0, v, 0.0};  // start, speed, acceleration
   spec.load.forces = {{0.0, P}};   // offset from the reference point, force (down +)

@@ -6,6 +6,7 @@
 // impact factor uses equals the closed form (M g L³ / 48 EI) and the wheel never left the beam.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/loads/moving_load.hpp"
@@ -48,7 +49,7 @@ int main() {
   car.wheels = {wheel};
 
   vbi::VehicleSimulationSpec spec;
-  spec.beam = vbi::BeamModel::build(beam);
+  spec.beam = std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(beam));
   spec.vehicles = {car};
   spec.integrator.method = vbi::IntegrationMethod::Bdf;
   spec.integrator.nonlinear = vbi::NonlinearSolverKind::Newton;

@@ -87,12 +87,12 @@ class BadInput : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-vbi::BeamModel build_beam(const Case& c) {
+std::shared_ptr<const vbi::BeamModel> build_beam(const Case& c) {
   if (c.spec.mechanism) {
     throw BadInput(c.source + ": a [mechanism] case has no beam; the Python module runs beam cases only (use vbi run)");
   }
   try {
-    return vbi::BeamModel::build(c.spec.beam);
+    return std::make_shared<const vbi::BeamModel>(vbi::BeamModel::build(c.spec.beam));
   } catch (const vbi::BeamError& e) {
     throw BadInput(c.source + ": " + e.what());
   }
@@ -106,23 +106,25 @@ struct PreparedRun {
   std::vector<vbi::PhysicsWarning> warnings;  ///< the sanity pass before the run
 };
 
-PreparedRun prepare(const Case& c) {
-  const vbi::BeamModel beam = build_beam(c);
+/// The run shares `beam` (built from c.spec.beam, never null).
+PreparedRun prepare(const Case& c, const std::shared_ptr<const vbi::BeamModel>& beam) {
   if (c.spec.vehicles) {
     auto sim = std::make_shared<const vbi::VehicleSimulationSpec>(vbi::make_vehicle_simulation(c.spec, beam));
     return {[sim](vbi::HistorySink* h, const std::atomic<bool>* stop, const vbi::RunProgress& p) {
               return vbi::run_vehicle_simulation(*sim, h, stop, p);
             },
             vbi::SummaryContext{sim->t_end_s, vbi::representation_of(*sim), sim->integrator},
-            vbi::physics_warnings_before(c.spec, beam)};
+            vbi::physics_warnings_before(c.spec, *beam)};
   }
   auto sim = std::make_shared<const vbi::SimulationSpec>(vbi::make_simulation(c.spec, beam));
   return {[sim](vbi::HistorySink* h, const std::atomic<bool>* stop, const vbi::RunProgress& progress) {
             return vbi::run_simulation(*sim, h, stop, progress);
           },
           vbi::SummaryContext{sim->t_end_s, vbi::representation_of(*sim), sim->integrator},
-          vbi::physics_warnings_before(c.spec, beam)};
+          vbi::physics_warnings_before(c.spec, *beam)};
 }
+
+PreparedRun prepare(const Case& c) { return prepare(c, build_beam(c)); }
 
 // The summary's warnings: the sanity pass before the run, then over its results.
 void add_warnings(vbi::RunSummary& summary, const PreparedRun& prepared, const Case& c) {
@@ -306,8 +308,9 @@ struct PointRun {
   std::exception_ptr error;  ///< it did not start (a bad model, ...)
 };
 
-/// Runs every case, `jobs` at a time; the exact method's modal basis is built once for the
-/// points that leave the beam and probes unchanged (as in vbi sweep). Call without the GIL;
+/// Runs every case, `jobs` at a time; the beam is built once for the points that leave its
+/// description unchanged, and the exact method's modal basis once for the points that leave the
+/// beam and probes unchanged (as in vbi sweep). Call without the GIL;
 /// `done(i)` is called (from any thread) after point i.
 std::vector<PointRun> run_points(const std::vector<Case>& cases, int jobs, const std::atomic<bool>* stop,
                                  const std::function<void(std::size_t)>& done = {}) {
@@ -326,20 +329,32 @@ std::vector<PointRun> run_points(const std::vector<Case>& cases, int jobs, const
     basis = fresh;
     return fresh;
   };
+  // Likewise the beam, which the points' runs share. Built outside the lock.
+  std::shared_ptr<const vbi::BeamModel> beam_model;
+  auto beam_for = [&](const Case& c) {
+    if (!c.spec.mechanism) {
+      const std::lock_guard lock(basis_mutex);
+      if (beam_model && beam_model->description() == c.spec.beam) return beam_model;
+    }
+    auto fresh = build_beam(c);  // BadInput for a [mechanism] case or a bad beam
+    const std::lock_guard lock(basis_mutex);
+    beam_model = fresh;
+    return fresh;
+  };
   auto worker = [&] {
     for (std::size_t i = next++; i < total && !stop->load(); i = next++) {
       const Case& c = cases[i];
       PointRun& p = points[i];
       try {
         if (c.spec.load && c.spec.integrator.method == vbi::IntegrationMethod::Exact) {
-          const vbi::BeamModel beam = build_beam(c);
+          const auto beam = beam_for(c);
           const vbi::SimulationSpec sim = vbi::make_simulation(c.spec, beam);
           p.context = vbi::SummaryContext{sim.t_end_s, vbi::representation_of(sim), sim.integrator};
           p.summary = vbi::run_exact(sim, *basis_for(sim), nullptr, stop);
-          for (const auto& w : vbi::physics_warnings_before(c.spec, beam)) p.summary.warnings.push_back(w.text());
+          for (const auto& w : vbi::physics_warnings_before(c.spec, *beam)) p.summary.warnings.push_back(w.text());
           for (const auto& w : vbi::physics_warnings_after(c.spec, p.summary)) p.summary.warnings.push_back(w.text());
         } else {
-          const PreparedRun prepared = prepare(c);
+          const PreparedRun prepared = prepare(c, beam_for(c));
           p.context = prepared.context;
           p.summary = prepared.run(nullptr, stop, vbi::RunProgress{});
           add_warnings(p.summary, prepared, c);
@@ -557,7 +572,7 @@ py::array_t<double> modes(const CaseArg& arg, const std::vector<std::string>& ov
     StopScope stop;  // Ctrl-C reaches the subspace iteration, which polls the flag
     try {
       const py::gil_scoped_release release;
-      f = vbi::compute_beam_modes(build_beam(c), c.spec.modes, stop.flag()).frequencies_Hz();
+      f = vbi::compute_beam_modes(*build_beam(c), c.spec.modes, stop.flag()).frequencies_Hz();
     } catch (const vbi::Interrupted&) {
       raise_keyboard_interrupt();
     }

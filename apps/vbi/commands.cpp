@@ -46,7 +46,7 @@ namespace fs = std::filesystem;
 // Load and build; prints the error and returns nullopt on bad input.
 struct Loaded {
   CaseSpec spec;
-  BeamModel beam;
+  std::shared_ptr<const BeamModel> beam;  ///< never null; the run shares it
 };
 
 std::optional<Loaded> load(const CommonOptions& o) {
@@ -56,7 +56,7 @@ std::optional<Loaded> load(const CommonOptions& o) {
       fmt::print(stderr, "error: {}: a [mechanism] case has no beam; use vbi run or vbi check\n", o.case_path);
       return std::nullopt;
     }
-    BeamModel beam = BeamModel::build(spec.beam);
+    auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
     return Loaded{std::move(spec), std::move(beam)};
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -72,7 +72,7 @@ int check(const CommonOptions& o) {
   if (is_mechanism_case(o)) return check_mechanism(o);
   const auto loaded = load(o);
   if (!loaded) return exit_bad_input;
-  if (report_warnings(o, physics_warnings_before(loaded->spec, loaded->beam))) return exit_bad_input;
+  if (report_warnings(o, physics_warnings_before(loaded->spec, *loaded->beam))) return exit_bad_input;
   // The profile as the run builds it (its extent follows from the run's contact points): a
   // size the library would refuse is refused here, not first by vbi run.
   try {
@@ -81,7 +81,7 @@ int check(const CommonOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_bad_input;
   }
-  const auto& b = loaded->beam;
+  const BeamModel& b = *loaded->beam;
   if (!o.quiet) {
     fmt::print("{}: ok — \"{}\"\n", o.case_path, loaded->spec.info.title);
     fmt::print("  beam: {} spans, {:.6g} m, {} nodes, {} elements, {} active DOFs, {:.6g} kg\n",
@@ -106,7 +106,7 @@ int modes(const CommonOptions& o) {
   if (!loaded) return exit_bad_input;
   // Every file it will get is checked before any work (and again once the directory is taken).
   if (refuse_existing(default_output_dir(o), {"frequencies.csv", "mode_shapes.csv"}, o.force)) return exit_bad_input;
-  const BeamModel& beam = loaded->beam;
+  const BeamModel& beam = *loaded->beam;
   BeamModes result;
   try {
     const PollingScope polling;  // the subspace iteration polls the stop flag
@@ -175,7 +175,7 @@ int statics(const CommonOptions& o) {
   }
   // Every file it will get is checked before any work (and again once the directory is taken).
   if (refuse_existing(default_output_dir(o), {"static.csv", "reactions.csv"}, o.force)) return exit_bad_input;
-  const BeamModel& beam = loaded->beam;
+  const BeamModel& beam = *loaded->beam;
   StaticResponse r;
   try {
     r = solve_static(beam, *loaded->spec.static_loads);
@@ -281,7 +281,7 @@ int run(const CommonOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_bad_input;
   }
-  const std::vector<PhysicsWarning> before = physics_warnings_before(loaded->spec, loaded->beam);
+  const std::vector<PhysicsWarning> before = physics_warnings_before(loaded->spec, *loaded->beam);
   if (report_warnings(o, before)) return exit_bad_input;
   const fs::path dir = default_output_dir(o);
   // Every file this run writes is checked before any is written; the history of the other

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -47,9 +48,9 @@ int profile(const CommonOptions& o) {
       fmt::print(stderr, "error: {}: no [profile] table (docs/case-format.md, \"[profile]\")\n", o.case_path);
       return exit_bad_input;
     }
-    const BeamModel beam = BeamModel::build(spec.beam);
+    const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
     // The same sanity pass as vbi run (its --strict too): the profile is sampled along this beam.
-    if (report_warnings(o, physics_warnings_before(spec, beam))) return exit_bad_input;
+    if (report_warnings(o, physics_warnings_before(spec, *beam))) return exit_bad_input;
     p = case_profile(spec, beam);
     samples = sample_case_profile(*p, o.case_path);
   } catch (const CaseError& e) {

@@ -13,7 +13,7 @@
 
 namespace vbi::cli {
 
-PreparedRun prepare_run(const CaseSpec& spec, const BeamModel& beam) {
+PreparedRun prepare_run(const CaseSpec& spec, const std::shared_ptr<const BeamModel>& beam) {
   if (spec.vehicles) {
     auto sim = std::make_shared<const VehicleSimulationSpec>(make_vehicle_simulation(spec, beam));
     return {[sim](HistorySink* h, const std::atomic<bool>* stop, const RunProgress& p) {

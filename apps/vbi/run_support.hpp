@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "commands.hpp"
@@ -17,12 +18,12 @@
 namespace vbi::cli {
 
 /// The transient run a case describes: a moving load or mass ([load]) or vehicles
-/// ([[vehicles]]). prepare_run throws CaseError when the case has neither.
+/// ([[vehicles]]). prepare_run throws CaseError when the case has neither. The run shares `beam`.
 struct PreparedRun {
   std::function<RunSummary(HistorySink*, const std::atomic<bool>*, const RunProgress&)> run;
   SummaryContext context;
 };
-[[nodiscard]] PreparedRun prepare_run(const CaseSpec& spec, const BeamModel& beam);
+[[nodiscard]] PreparedRun prepare_run(const CaseSpec& spec, const std::shared_ptr<const BeamModel>& beam);
 
 /// Prints the physics warnings ("warning: CASE: key: message"), or with --strict the same lines
 /// as errors. True when the command must stop (strict and any warning).

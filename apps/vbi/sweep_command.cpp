@@ -246,9 +246,9 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
     beam_model = fresh;
     return fresh;
   };
+  // Every point's run shares the beam beam_for gives it (not a copy).
   auto run_point = [&](const CaseSpec& spec) {
-    const auto shared_beam = beam_for(spec.beam);
-    const BeamModel& beam = *shared_beam;
+    const auto beam = beam_for(spec.beam);
     if (spec.load && spec.integrator.method == IntegrationMethod::Exact) {
       const SimulationSpec sim = make_simulation(spec, beam);
       return run_exact(sim, *basis_for(sim), nullptr, stop_flag());

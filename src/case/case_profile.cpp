@@ -12,7 +12,7 @@
 
 namespace vbi {
 
-std::optional<CaseProfile> case_profile(const CaseSpec& spec, const BeamModel& beam) {
+std::optional<CaseProfile> case_profile(const CaseSpec& spec, const std::shared_ptr<const BeamModel>& beam) {
   if (!spec.profile) return std::nullopt;
   const SourceLocation where{spec.info.source_file, 0, 0};
   std::pair<double, double> extent;

@@ -815,14 +815,16 @@ CaseSpec read_case(const toml::table& root, const SourceLocation& file) {
 
 }  // namespace
 
-SimulationSpec make_simulation(const CaseSpec& spec, const BeamModel& beam) {
+SimulationSpec make_simulation(const CaseSpec& spec, const std::shared_ptr<const BeamModel>& beam_model) {
   if (!spec.load) {
     throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, "",
                     "no [load] table: nothing moves (add [load] with a speed and a force or a mass)");
   }
+  if (!beam_model) throw CaseError(SourceLocation{spec.info.source_file, 0, 0}, "", "make_simulation: no beam (null)");
+  const BeamModel& beam = *beam_model;
   check_beam_is_held(spec, beam, false);
   SimulationSpec sim;
-  sim.beam = beam;
+  sim.beam = beam_model;  // shared, not copied
   sim.load = *spec.load;
   sim.integrator = spec.integrator;
   sim.reduction = spec.reduction;

@@ -198,7 +198,7 @@ SimulationSpec rail_point_simulation(const RailSetup& s, const Train& train, dou
   c.load = std::move(load);
   c.output.after_exit_s = s.after_exit_s;
   c.output.samples = 1;  // no history is written: the extremes come from the closed form
-  return make_simulation(c, *s.beam);
+  return make_simulation(c, s.beam);  // every train and speed shares the check's beam
 }
 
 /// A run's record hash: the case as loaded (its text, overrides and the bytes of the files it

@@ -177,10 +177,11 @@ void setup_rail_interaction(RailSetup& s, int counted) {
 }  // namespace detail
 
 VehicleSimulationSpec rail_interaction_simulation(const RailSetup& s, std::size_t i, double speed) {
-  return make_vehicle_simulation(interaction_case(s, i, speed), *s.beam_without_dzeta);
+  return make_vehicle_simulation(interaction_case(s, i, speed), s.beam_without_dzeta);  // shared by every speed
 }
 
-SimulationSpec rail_interaction_forces_simulation(const RailSetup& s, const BeamModel& beam, std::size_t i, double speed) {
+SimulationSpec rail_interaction_forces_simulation(const RailSetup& s, const std::shared_ptr<const BeamModel>& beam,
+                                                  std::size_t i, double speed) {
   CaseSpec c = s.spec;
   c.rail.reset();
   MovingLoadSpec load;
@@ -202,9 +203,9 @@ RailInteractionBases rail_interaction_bases(const RailSetup& s) {
   RailInteractionBases b;
   if (s.interaction.empty()) return b;
   const double v = s.speeds_m_per_s.front();
-  b.without_dzeta = std::make_unique<ExactModalBasis>(rail_interaction_forces_simulation(s, *s.beam_without_dzeta, 0, v));
+  b.without_dzeta = std::make_unique<ExactModalBasis>(rail_interaction_forces_simulation(s, s.beam_without_dzeta, 0, v));
   if (s.beam_with_dzeta) {
-    b.with_dzeta = std::make_unique<ExactModalBasis>(rail_interaction_forces_simulation(s, *s.beam_with_dzeta, 0, v));
+    b.with_dzeta = std::make_unique<ExactModalBasis>(rail_interaction_forces_simulation(s, s.beam_with_dzeta, 0, v));
   }
   return b;
 }
@@ -230,11 +231,11 @@ RailInteractionPoint run_rail_interaction_point(const RailSetup& s, const RailIn
   RailInteractionPoint p;
   try {
     std::tie(p.forces_acc, p.forces_defl) =
-        force_peaks(run_exact(rail_interaction_forces_simulation(s, *s.beam_without_dzeta, i, speed), *bases.without_dzeta,
+        force_peaks(run_exact(rail_interaction_forces_simulation(s, s.beam_without_dzeta, i, speed), *bases.without_dzeta,
                               nullptr, stop));
     if (bases.with_dzeta) {
       std::tie(p.dzeta_acc, p.dzeta_defl) =
-          force_peaks(run_exact(rail_interaction_forces_simulation(s, *s.beam_with_dzeta, i, speed), *bases.with_dzeta,
+          force_peaks(run_exact(rail_interaction_forces_simulation(s, s.beam_with_dzeta, i, speed), *bases.with_dzeta,
                                 nullptr, stop));
     }
     if (const auto& modal = s.interaction.at(i).modal) {

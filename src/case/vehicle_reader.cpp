@@ -617,12 +617,15 @@ std::vector<RailInteractionTrain> read_interaction_trains(TableReader& rail) {
 
 namespace vbi {
 
-VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec, const BeamModel& beam) {
+VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec,
+                                              const std::shared_ptr<const BeamModel>& beam_model) {
   const SourceLocation where{spec.info.source_file, 0, 0};
   if (!spec.vehicles) throw CaseError(where, "", "no [[vehicles]]: nothing drives on the beam");
+  if (!beam_model) throw CaseError(where, "", "make_vehicle_simulation: no beam (null)");
+  const BeamModel& beam = *beam_model;
   if (!spec.vehicles->rigid_bridge) check_beam_is_held(spec, beam, true);
   VehicleSimulationSpec sim;
-  sim.beam = beam;
+  sim.beam = beam_model;  // shared, not copied
   sim.rigid_bridge = spec.vehicles->rigid_bridge;
   sim.reduction = spec.reduction;
   sim.vehicles = spec.vehicles->vehicles;

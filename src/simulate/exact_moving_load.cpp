@@ -121,15 +121,23 @@ std::string damper_list(const BeamDescription& d) {
   return out;
 }
 
+// The spec's beam, once the spec is one the exact method runs (a null beam is refused too).
+const std::shared_ptr<const BeamModel>& exact_beam(const SimulationSpec& s) {
+  check_exact_applicable(s);
+  return s.beam;
+}
+
 }  // namespace
 
 // Everything fixed for the runs of one beam: modes, complex modes, probe functionals, shape
-// polynomials. Owns copies of what it was built from (ExactModalBasis::fits compares them).
+// polynomials. Owns copies of the reduction and probes it was built from and shares the spec's
+// beam (ExactModalBasis::fits compares them).
 class ExactModel {
  public:
   ExactModel(const SimulationSpec& spec, bool every_mode);
 
-  BeamModel beam;
+  std::shared_ptr<const BeamModel> beam_model;  // the spec's, shared (never null)
+  const BeamModel& beam = *beam_model;
   BeamReduction reduction;
   std::vector<Probe> probe_specs;
   bool every_mode = false;
@@ -156,8 +164,7 @@ class ExactModel {
 };
 
 ExactModel::ExactModel(const SimulationSpec& s, bool keep_every_mode)
-    : beam(s.beam), reduction(s.reduction), probe_specs(s.probes), every_mode(keep_every_mode) {
-  check_exact_applicable(s);
+    : beam_model(exact_beam(s)), reduction(s.reduction), probe_specs(s.probes), every_mode(keep_every_mode) {
   build_modes();
   build_complex_modes();
   // Cubic coefficients from four samples of the element's own shape functions.
@@ -661,12 +668,12 @@ ExactRun::ExactRun(const ExactModel& model, const SimulationSpec& spec, HistoryS
 }
 
 std::pair<double, double> ExactRun::crossing_window() const {
-  return vbi::crossing_window(spec_.load, spec_.beam.length_m(), spec_.t_end_s);
+  return vbi::crossing_window(spec_.load, spec_.beam->length_m(), spec_.t_end_s);
 }
 
 std::vector<double> ExactRun::break_times() const {
   // A force crossing a node, or a moment probe (its feed-through changes form there).
-  std::vector<double> at = spec_.beam.node_x();
+  std::vector<double> at = spec_.beam->node_x();
   for (const ProbePlan& plan : m_.probes) {
     if (plan.moment_element >= 0) at.push_back(plan.moment_x);
   }
@@ -677,7 +684,7 @@ std::vector<double> ExactRun::break_times() const {
 
 void ExactRun::build_load(double t0, double h) {
   const MovingPath& path = spec_.load.path;
-  const double length = spec_.beam.length_m();
+  const double length = spec_.beam->length_m();
   const bool stopped = t0 >= path.stop_time_s();
   const double x0 = path.position_m(t0);
   const double v0 = stopped ? 0.0 : path.velocity_m_per_s(t0);
@@ -890,7 +897,7 @@ void ExactRun::snapshot(double t, double tau, const Eigen::VectorXcd& x) {
   const Eigen::VectorXd d = m_.phi * q;
   Snapshot shot;
   shot.t_s = t;
-  const double length = spec_.beam.length_m();
+  const double length = spec_.beam->length_m();
   auto w_at = [&](double xp) { return xp < 0.0 || xp > length ? 0.0 : m_.beam.interpolate(xp, d)(1); };
   for (const double xn : m_.beam.node_x()) {
     const Eigen::Vector3d uwt = m_.beam.interpolate(xn, d);
@@ -1167,6 +1174,7 @@ void ExactRun::summarize(RunSummary& summary) {
 }  // namespace
 
 void check_exact_applicable(const SimulationSpec& spec) {
+  if (!spec.beam) throw ExactMethodError("the run has no beam (SimulationSpec::beam is null)");
   if (spec.load.kind != MovingSystemKind::Forces) {
     throw ExactMethodError(
         "integrator.method = \"exact\" is for moving forces ([load] kind = \"force\"): a moving mass couples to the "
@@ -1197,9 +1205,12 @@ bool ExactModalBasis::fits(const SimulationSpec& spec) const {
     const Probe &a = spec.probes[i], &b = m.probe_specs[i];
     if (a.quantity != b.quantity || a.x_m != b.x_m || a.cutoff_Hz != b.cutoff_Hz) return false;
   }
-  return spec.beam.node_x() == m.beam.node_x() && spec.beam.active_to_full() == m.beam.active_to_full() &&
-         same(spec.beam.stiffness(), m.beam.stiffness()) && same(spec.beam.mass(), m.beam.mass()) &&
-         same(spec.beam.damping(), m.beam.damping());
+  if (!spec.beam) return false;
+  if (spec.beam == m.beam_model) return true;  // the very beam it was built from (a sweep's points share it)
+  const BeamModel& beam = *spec.beam;
+  return beam.node_x() == m.beam.node_x() && beam.active_to_full() == m.beam.active_to_full() &&
+         same(beam.stiffness(), m.beam.stiffness()) && same(beam.mass(), m.beam.mass()) &&
+         same(beam.damping(), m.beam.damping());
 }
 
 RunSummary run_exact(const SimulationSpec& spec, HistorySink* history, const std::atomic<bool>* stop,

@@ -18,6 +18,7 @@ double load_scale(const MovingLoadSpec& load) {
 }
 
 const SimulationSpec& checked(const SimulationSpec& spec) {
+  if (!spec.beam) throw std::invalid_argument("MovingLoadSystem: no beam (SimulationSpec::beam is null)");
   if (spec.load.kind != MovingSystemKind::Forces) {
     throw std::invalid_argument("MovingLoadSystem: a moving mass runs as a one-wheel vehicle (run_moving_mass)");
   }
@@ -30,8 +31,8 @@ MovingLoadSystem::~MovingLoadSystem() = default;
 
 MovingLoadSystem::MovingLoadSystem(const SimulationSpec& spec)
     : spec_(checked(spec)),
-      length_(spec.beam.length_m()),
-      beam_(spec_.beam, spec_.reduction, spec_.probes, load_scale(spec_.load)),
+      length_(spec_.beam->length_m()),
+      beam_(*spec_.beam, spec_.reduction, spec_.probes, load_scale(spec_.load)),
       road_(&beam_, length_, spec_.road_profile),
       n_(beam_.n()),
       scratch_(std::make_unique<BeamDynamics::Shape>()) {
@@ -140,7 +141,7 @@ std::vector<double> MovingLoadSystem::break_times(double t_end_s) const {
 }
 
 std::vector<double> MovingLoadSystem::break_times() const {
-  return load_event_times(spec_.load, spec_.beam.node_x(), spec_.t_end_s);
+  return load_event_times(spec_.load, spec_.beam->node_x(), spec_.t_end_s);
 }
 
 std::pair<double, double> MovingLoadSystem::crossing_window(double) const { return crossing_window(); }

@@ -26,6 +26,7 @@ mbd::DrivingProfile path_profile(const MovingPath& path) {
 VehicleSimulationSpec moving_mass_vehicle(const SimulationSpec& spec) {
   const MovingLoadSpec& load = spec.load;
   if (load.kind == MovingSystemKind::Forces) throw std::invalid_argument("moving_mass_vehicle: the load is moving forces");
+  if (!spec.beam) throw std::invalid_argument("moving_mass_vehicle: no beam (SimulationSpec::beam is null)");
   if (!(load.mass_kg > 0.0)) throw std::invalid_argument("moving mass: mass must be > 0");
   // At rest on the undeformed road at x₀ (its profile included), a Hertz wheel pressed by δ₀.
   VehicleBasics basics;
@@ -41,13 +42,13 @@ VehicleSimulationSpec moving_mass_vehicle(const SimulationSpec& spec) {
   } else {
     basics.wheel.law = RigidContact{};
   }
-  const Road road(nullptr, spec.beam.length_m(), spec.road_profile);
+  const Road road(nullptr, spec.beam->length_m(), spec.road_profile);
   const VehicleSpec v = build_moving_mass(basics, MovingMassParameters{load.mass_kg, path_profile(load.path)},
                                           road.profile(load.path.start_m).height_m);
   const double R = moving_mass_wheel_radius_m;
 
   VehicleSimulationSpec out;
-  out.beam = spec.beam;
+  out.beam = spec.beam;  // shared
   out.reduction = spec.reduction;
   out.vehicles = {v};
   out.integrator = spec.integrator;

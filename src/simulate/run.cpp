@@ -27,7 +27,7 @@ std::vector<std::optional<double>> moving_load_static_extremes(const SimulationS
   for (const Probe& p : spec.probes) {
     std::optional<double> s;
     if (p.quantity == ProbeQuantity::Deflection) {
-      s = static_extreme_deflection(spec.beam, spec.load, p.x_m);  // masses: their weight m g
+      s = static_extreme_deflection(*spec.beam, spec.load, p.x_m);  // masses: their weight m g
       if (*s == 0.0) s.reset();
     }
     out.push_back(s);
@@ -37,6 +37,7 @@ std::vector<std::optional<double>> moving_load_static_extremes(const SimulationS
 
 RunSummary run_simulation(const SimulationSpec& spec, HistorySink* history, const std::atomic<bool>* stop,
                           const RunProgress& progress) {
+  if (!spec.beam) throw std::invalid_argument("run: no beam (SimulationSpec::beam is null)");
   if (!(spec.t_end_s > 0.0)) throw std::invalid_argument("run: t_end must be > 0");
   if (!(spec.output_interval_s > 0.0)) throw std::invalid_argument("run: the output interval must be > 0");
   if (spec.integrator.method == IntegrationMethod::Exact) return run_exact(spec, history, stop, progress);

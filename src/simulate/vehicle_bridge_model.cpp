@@ -21,12 +21,12 @@ VehicleBridgeModel::VehicleBridgeModel(const VehicleSimulationSpec& spec) : spec
   check_spec(spec_);
   total_weight_N_ = total_weight(spec_);
   if (!spec_.rigid_bridge) {
-    beam_ = std::make_unique<BeamDynamics>(spec_.beam, spec_.reduction, beam_probe_list(spec_.probes),
-                                           bridge_load_scale(spec_, spec_.beam.length_m()));
+    beam_ = std::make_unique<BeamDynamics>(*spec_.beam, spec_.reduction, beam_probe_list(spec_.probes),
+                                           bridge_load_scale(spec_, spec_.beam->length_m()));
     n_ = beam_->n();
-    nodes_ = spec_.beam.node_x();
+    nodes_ = spec_.beam->node_x();
   }
-  road_ = std::make_unique<Road>(beam_.get(), spec_.beam.length_m(), spec_.road_profile);
+  road_ = std::make_unique<Road>(beam_.get(), spec_.beam->length_m(), spec_.road_profile);
   Eigen::Index offset = 2 * n_;
   vehicles_.reserve(spec_.vehicles.size());
   for (const VehicleSpec& vs : spec_.vehicles) {

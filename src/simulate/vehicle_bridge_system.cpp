@@ -343,7 +343,7 @@ bool VehicleBridgeSystem::snapshot(double t, const Vector& y, Snapshot& out) con
   if (beam_) {
     beam_->deformed_shape(y.head(n_), out);
   } else {  // a rigid bridge stays where it is
-    for (const double x : spec_.beam.node_x()) {
+    for (const double x : spec_.beam->node_x()) {
       out.beam_x_m.push_back(x);
       out.beam_u_m.push_back(0.0);
       out.beam_w_m.push_back(0.0);
@@ -584,7 +584,7 @@ RunSummary run_vehicle_simulation(const VehicleSimulationSpec& spec, HistorySink
   for (const VehicleProbe& p : spec.probes) {
     std::optional<double> s;
     if (!spec.rigid_bridge && p.kind == VehicleProbeKind::Beam && p.beam.quantity == ProbeQuantity::Deflection) {
-      s = static_extreme_deflection(spec.beam, loads, p.beam.x_m);
+      s = static_extreme_deflection(*spec.beam, loads, p.beam.x_m);
       if (*s == 0.0) s.reset();
     }
     control.static_extremes.push_back(s);

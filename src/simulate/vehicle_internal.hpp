@@ -89,6 +89,9 @@ namespace vehicle_detail {
 constexpr double rigid_drift_rate = 100.0;
 
 inline void check_spec(const VehicleSimulationSpec& spec) {
+  if (!spec.beam) {
+    throw std::invalid_argument("vehicle run: no beam (VehicleSimulationSpec::beam is null; a rigid bridge needs one too)");
+  }
   if (spec.vehicles.empty()) throw std::invalid_argument("vehicle run: no vehicles");
   for (std::size_t k = 0; k < spec.vehicles.size(); ++k) check_vehicle_spec(spec.vehicles[k], k);
   if (!(spec.t_end_s >= 0.0)) throw std::invalid_argument("vehicle run: t_end must be >= 0");

@@ -128,7 +128,7 @@ TEST(CaseFile, EveryShippedCaseAndTemplateLoadsAndPlansItsRun) {
       CaseSpec spec;
       ASSERT_NO_THROW(spec = load_case(entry.path().string()));
       if (spec.mechanism) continue;
-      const BeamModel beam = BeamModel::build(spec.beam);
+      const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
       if (spec.load) {
         EXPECT_NO_THROW((void)make_simulation(spec, beam));
       }

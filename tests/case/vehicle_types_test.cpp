@@ -141,7 +141,8 @@ TEST(VehicleTypes, RailcarCountEqualsTheSameCarsGivenOneByOne) {
     EXPECT_NEAR(a.initial.q[mbd::coordinate_index(3, mbd::Coordinate::X)], -1.0 - 24.775 * static_cast<double>(k), 1e-12);
   }
   // And they run the same, to the last bit.
-  const BeamModel beam_a = BeamModel::build(counted.beam), beam_b = BeamModel::build(listed.beam);
+  const auto beam_a = std::make_shared<const BeamModel>(BeamModel::build(counted.beam));
+  const auto beam_b = std::make_shared<const BeamModel>(BeamModel::build(listed.beam));
   const RunSummary ra = run_vehicle_simulation(make_vehicle_simulation(counted, beam_a), nullptr);
   const RunSummary rb = run_vehicle_simulation(make_vehicle_simulation(listed, beam_b), nullptr);
   ASSERT_EQ(ra.status, RunStatus::Ok) << ra.message;
@@ -339,7 +340,8 @@ wheel_mass = "0.1 kg"
   // The paper's Adams method at rtol 1e-7 (the bound below is derived for it).
   const std::vector<std::string> adams{"integrator.method=\"adams\"", "integrator.rtol=1e-7", "integrator.atol=1e-7"};
   const CaseSpec a = load_case(path, adams), b = load_case_from_string(built, "built.toml", adams);
-  const BeamModel beam_a = BeamModel::build(a.beam), beam_b = BeamModel::build(b.beam);
+  const auto beam_a = std::make_shared<const BeamModel>(BeamModel::build(a.beam));
+  const auto beam_b = std::make_shared<const BeamModel>(BeamModel::build(b.beam));
   const RunSummary ra = run_vehicle_simulation(make_vehicle_simulation(a, beam_a), nullptr);
   const RunSummary rb = run_vehicle_simulation(make_vehicle_simulation(b, beam_b), nullptr);
   ASSERT_EQ(rb.status, RunStatus::Ok) << rb.message;
@@ -380,7 +382,7 @@ TEST(VehicleTypes, RailcarCrawlingOverTheDeckDeflectsItAsItsFourStaticAxleLoads)
   text = replace(text, "rtol = 1e-3\natol = 1e-3", "rtol = 1e-4\natol = 1e-4");
   text += "[[probes]]\nname = \"midspan\"\nx = \"10 m\"\n";
   const CaseSpec spec = load_case_from_string(text, "crawl.toml");
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   const RunSummary r = run_vehicle_simulation(make_vehicle_simulation(spec, beam), nullptr);
   ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
   const double L = 20.0, EI = 8.0e10, g = 9.80665;

@@ -102,7 +102,7 @@ name = "defl"
 x = 10
 )";
   const CaseSpec spec = load_case_from_string(text, "hslm_reference.toml");
-  return run_simulation(make_simulation(spec, BeamModel::build(spec.beam)), nullptr);
+  return run_simulation(make_simulation(spec, std::make_shared<const BeamModel>(BeamModel::build(spec.beam))), nullptr);
 }
 
 double peak(const ProbeSummary& p) { return std::max(std::abs(p.max.value), std::abs(p.min.value)); }

@@ -89,7 +89,7 @@ TEST(AccelerationCutoff, VehicleRunDeckAccelerationWithACutoffIsMeshIndependent)
     p.beam.x_m = 12.5;
     p.beam.cutoff_Hz = cutoff_Hz;
     spec.vehicles->probes.push_back(p);
-    const BeamModel beam = BeamModel::build(spec.beam);
+    const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
     RunSummary r = run_vehicle_simulation(make_vehicle_simulation(spec, beam), nullptr);
     EXPECT_EQ(r.status, RunStatus::Ok) << r.message;
     return r;

@@ -64,10 +64,10 @@ TEST_P(ExactAgainstAdams, HistoryAndImpactFactorMatchTheTimeSteppingPath) {
     s.t_end_s = 1.5 * s.load.path.stop_time_s();
     s.output_interval_s = s.t_end_s / 400;
   }
-  BeamDescription d = s.beam.description();
+  BeamDescription d = s.beam->description();
   if (c.damping == 1) d.rayleigh = RayleighDamping{40.0, 2e-6};
   if (c.damping == 2) d.modal_damping = ModalDampingRatios{1, 3, 0.02, 0.05};
-  s.beam = BeamModel::build(d);
+  s.beam = std::make_shared<const BeamModel>(BeamModel::build(d));
   s.probes = {{"mid", ProbeQuantity::Deflection, L / 2},
               {"quarter_v", ProbeQuantity::Velocity, 0.3 * L},
               {"rot", ProbeQuantity::Rotation, 0.1 * L},
@@ -148,9 +148,9 @@ TEST(ExactMethodTimoshenkoRegression, ImpactFactorMatchesTheSeriesAndConvergesWi
 // A train is the sum of its axles: the model is linear, and the exact path is exact for each.
 TEST(ExactMovingForce, TrainEqualsTheSumOfItsAxlesRunOneByOne) {
   SimulationSpec s = exact_force(16, 0.4);
-  BeamDescription d = s.beam.description();
+  BeamDescription d = s.beam->description();
   d.rayleigh = RayleighDamping{20.0, 1e-6};
-  s.beam = BeamModel::build(d);
+  s.beam = std::make_shared<const BeamModel>(BeamModel::build(d));
   s.load.forces = {{0.0, P}, {-0.07, 0.8 * P}, {-0.2, 1.3 * P}, {-0.31, P}};
   s.t_end_s = 3 * L / s.load.path.speed_m_per_s;
   s.output_interval_s = s.t_end_s / 300;
@@ -256,9 +256,9 @@ TEST(ExactMovingForce, RefusesMovingMassAndCoupledDampingWithTheCause) {
   s.load.mass_kg = 10;
   EXPECT_THROW((void)run_simulation(s, nullptr), ExactMethodError);
   s = exact_force(8, 0.5);
-  BeamDescription d = s.beam.description();
+  BeamDescription d = s.beam->description();
   d.discrete_foundations.push_back({0.2, PointSprings{1e6, 0, 0, 500.0, 0, 0}});
-  s.beam = BeamModel::build(d);
+  s.beam = std::make_shared<const BeamModel>(BeamModel::build(d));
   try {
     (void)run_simulation(s, nullptr);
     FAIL() << "expected ExactMethodError";

@@ -69,7 +69,7 @@ secondary_damping = "40 kN s/m"
 
 std::vector<double> acceleration_history(const std::vector<std::string>& overrides) {
   const CaseSpec spec = load_case_from_string(coach_on_40_elements, "coach.toml", overrides);
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   testing::Collect h;
   const RunSummary r = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &h);
   EXPECT_EQ(r.status, RunStatus::Ok) << r.message;

@@ -68,7 +68,7 @@ ModalTrainSpec ice3_train(int cars) {
 RunSummary exact_run(const ModalTrainModel& model, double v) {
   const ModalTrainSpec& m = model.spec();
   SimulationSpec e;
-  e.beam = *m.beam;
+  e.beam = m.beam;  // shared
   e.integrator.method = IntegrationMethod::Exact;
   e.load.kind = MovingSystemKind::Forces;
   e.load.path = {-m.lead_in_m, v, 0.0};

@@ -104,7 +104,7 @@ TEST(MovingMass, UndampedHertzRunConservesEnergyUpToTheGuidanceWork) {
   spec.integrator.atol = 1e-10;
   spec.load.path.start_m = 0.0;
   VehicleBridgeSystem system(moving_mass_vehicle(spec));
-  const BeamModel& beam = spec.beam;
+  const BeamModel& beam = *spec.beam;
   const double m = spec.load.mass_kg, g = spec.load.gravity_m_per_s2, k = spec.load.hertz_N_per_m1_5;
   const int n = system.beam_coordinates();
   auto energy = [&](double t, const Vector& y) {

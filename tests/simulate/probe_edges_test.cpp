@@ -29,7 +29,7 @@ SimulationSpec two_span_force(IntegrationMethod method) {
   d.elements_per_span = 3;
   d.supports = {{SupportKind::Pinned, {}}, {SupportKind::Roller, {}}, {SupportKind::Roller, {}}};
   d.rayleigh = RayleighDamping{20.0, 1e-6};
-  s.beam = BeamModel::build(d);
+  s.beam = std::make_shared<const BeamModel>(BeamModel::build(d));
   s.t_end_s = 2 * (2 * L) / s.load.path.speed_m_per_s;
   s.output_interval_s = s.t_end_s / 400;
   s.integrator.method = method;

@@ -56,7 +56,7 @@ void run_mass_over(const std::shared_ptr<const RoadProfile>& bump, std::vector<s
   overrides.insert(overrides.end(), {"load.start=\"-5 m\"", "output.t_end=\"0.45 s\"", "integrator.method=\"adams\"",
                                      "integrator.rtol=1e-8", "integrator.atol=1e-8"});
   const CaseSpec spec = load_case(case_path("moving_mass_ss.toml"), overrides);
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   out.sim = make_simulation(spec, beam);
   out.sim.road_profile = bump;
   out.summary = run_simulation(out.sim, &out.history);
@@ -149,7 +149,7 @@ TEST(RoadProfile, HertzMassOverABumpFollowsItsGeometry) {
 TEST(RoadProfile, SprungMassOnARigidWheelOverABumpIsTheBaseExcitedOscillator) {
   const CaseSpec spec = load_case(case_path("yang_yau_1997.toml"), {"output.interval=\"1 ms\"", "integrator.method=\"adams\"",
                                                                     "integrator.rtol=1e-7", "integrator.atol=1e-7"});
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   VehicleSimulationSpec sim = make_vehicle_simulation(spec, beam);
   sim.rigid_bridge = true;
   const auto bump = std::make_shared<SineFourthBump>(5.0, 5.0, 0.02);

@@ -19,7 +19,7 @@ namespace {
 
 RunSummary run_case(const std::string& file, const std::vector<std::string>& overrides) {
   const CaseSpec spec = load_case(std::string(VBI_SOURCE_DIR) + "/cases/" + file, overrides);
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   return run_vehicle_simulation(make_vehicle_simulation(spec, beam), nullptr);
 }
 
@@ -138,7 +138,7 @@ TEST(ShippedAlpha, MovingMassMatchesTightBdfWithHertzAndContinuousContact) {
     tight.push_back(with.front());
     const CaseSpec shipped_case = load_case(std::string(VBI_SOURCE_DIR) + "/cases/moving_mass_ss.toml", with);
     EXPECT_EQ(shipped_case.integrator.method, IntegrationMethod::GeneralizedAlpha);
-    const BeamModel beam = BeamModel::build(shipped_case.beam);
+    const auto beam = std::make_shared<const BeamModel>(BeamModel::build(shipped_case.beam));
     const RunSummary shipped = run_simulation(make_simulation(shipped_case, beam), nullptr);
     const CaseSpec ref_case = load_case(std::string(VBI_SOURCE_DIR) + "/cases/moving_mass_ss.toml", tight);
     const RunSummary ref = run_simulation(make_simulation(ref_case, beam), nullptr);

@@ -1,6 +1,7 @@
 #pragma once
 // Shared set-up for transient tests: the paper's Table 1 beam and a history collector.
 
+#include <memory>
 #include <vector>
 
 #include "vbi/analytic/moving_force_series.hpp"
@@ -25,7 +26,7 @@ inline BeamModel ss_beam(int elements) {
 /// A constant force P crossing at speed parameter α; runs to 2τ (τ = L/v).
 inline SimulationSpec moving_force(int elements, double alpha, double force = P) {
   SimulationSpec s;
-  s.beam = ss_beam(elements);
+  s.beam = std::make_shared<const BeamModel>(ss_beam(elements));
   const double v = table1().speed_for_parameter(alpha);
   s.load.kind = MovingSystemKind::Forces;
   s.load.path = {0.0, v, 0.0};

@@ -47,7 +47,7 @@ TEST(VehicleFindings, VehicleModelDeflectsTheSecondSpanMoreThanItsMovingLoad) {
   const testing::HalfCar car = table3();
   const Crossing vehicle = cross(beam, car);
   SimulationSpec load;
-  load.beam = beam;
+  load.beam = std::make_shared<const BeamModel>(beam);  // a copy of the bridge the vehicle crossed
   load.load.kind = MovingSystemKind::Forces;
   load.load.forces = vehicle.axle_loads;  // offsets from the front wheel
   load.load.path = {car.start + car.b2, car.speed, 0.0};

@@ -14,6 +14,8 @@
 //     and leave their spin free.
 
 #include <cmath>
+#include <memory>
+#include <utility>
 
 #include "vbi/loads/moving_load.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
@@ -98,9 +100,10 @@ inline BeamModel three_span_bridge(int elements_per_span = 4) {
   return BeamModel::build(d);
 }
 
-inline VehicleSimulationSpec vehicle_run(const BeamModel& beam, std::vector<VehicleSpec> vehicles, double t_end) {
+inline VehicleSimulationSpec vehicle_run(std::shared_ptr<const BeamModel> beam, std::vector<VehicleSpec> vehicles,
+                                         double t_end) {
   VehicleSimulationSpec s;
-  s.beam = beam;
+  s.beam = std::move(beam);
   s.vehicles = std::move(vehicles);
   s.integrator.method = IntegrationMethod::Bdf;
   s.integrator.nonlinear = NonlinearSolverKind::Newton;
@@ -110,6 +113,10 @@ inline VehicleSimulationSpec vehicle_run(const BeamModel& beam, std::vector<Vehi
   s.t_end_s = t_end;
   s.output_interval_s = t_end / 200;
   return s;
+}
+/// The same on a beam of its own (`beam` moved or copied into a new shared_ptr).
+inline VehicleSimulationSpec vehicle_run(BeamModel beam, std::vector<VehicleSpec> vehicles, double t_end) {
+  return vehicle_run(std::make_shared<const BeamModel>(std::move(beam)), std::move(vehicles), t_end);
 }
 
 inline VehicleProbe beam_probe(const std::string& name, double x, ProbeQuantity q = ProbeQuantity::Deflection) {

@@ -24,7 +24,7 @@ namespace {
 TEST(VehicleModalBeam, WheelHopCutoffKeepsTheThreeSpanImpactFactorsWithinOnePercentOfFullFe) {
   const std::string path = std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_vehicle.toml";
   const CaseSpec full_case = load_case(path, {});
-  const BeamModel beam = BeamModel::build(full_case.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(full_case.beam));
   const VehicleSimulationSpec full = make_vehicle_simulation(full_case, beam);
   const double hop_Hz = VehicleBridgeSystem(full).highest_wheel_hop_Hz();
   // √(1.5 K_H δ₀^½ / m) / 2π with the rear wheel's 7111 N on 350 kg: 166 Hz (to 1 %).

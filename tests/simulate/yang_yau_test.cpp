@@ -198,7 +198,7 @@ void shipped_case_against_the_reference(const std::vector<std::string>& override
   std::vector<std::string> sets{"output.interval=\"1 ms\""};
   sets.insert(sets.end(), overrides.begin(), overrides.end());
   const CaseSpec spec = load_case(std::string(VBI_SOURCE_DIR) + "/cases/yang_yau_1997.toml", sets);
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   const VehicleSimulationSpec sim = make_vehicle_simulation(spec, beam);
   testing::Collect history;
   const RunSummary r = run_vehicle_simulation(sim, &history);

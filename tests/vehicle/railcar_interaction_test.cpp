@@ -340,7 +340,7 @@ struct VbiRun {
 VbiRun run_case(const std::string& text, void (*edit)(CaseSpec&) = nullptr) {
   CaseSpec spec = load_case_from_string(text, "railcar.toml");
   if (edit) edit(spec);
-  const BeamModel beam = BeamModel::build(spec.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
   VbiRun r;
   Collect sink(r.history);
   r.summary = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &sink);

@@ -22,8 +22,9 @@ struct CaseProfile {
 };
 
 /// nullopt when the case has no [profile]. Throws CaseError as make_vehicle_simulation /
-/// make_simulation do (the case must be runnable).
-[[nodiscard]] std::optional<CaseProfile> case_profile(const CaseSpec& spec, const BeamModel& beam);
+/// make_simulation do (the case must be runnable; a null beam too).
+[[nodiscard]] std::optional<CaseProfile> case_profile(const CaseSpec& spec,
+                                                     const std::shared_ptr<const BeamModel>& beam);
 
 /// profile.csv's points: from from_m to to_m at the base's own grid (the spline the run reads
 /// through it), or for defects alone 64 points over the shortest one. Throws CaseError naming

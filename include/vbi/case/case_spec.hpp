@@ -3,6 +3,7 @@
 // case loader. Every key, its unit, default and range: docs/case-format.md.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,9 +65,12 @@ struct CaseSpec {
   std::optional<profile::ProfileSpec> profile;
 };
 
-/// The transient run a case describes (needs [load]); throws CaseError if it has none.
-[[nodiscard]] SimulationSpec make_simulation(const CaseSpec& spec, const BeamModel& beam);
+/// The transient run a case describes (needs [load]); throws CaseError if it has none. The run
+/// shares `beam` (built from spec.beam; not copied); a null beam throws CaseError.
+[[nodiscard]] SimulationSpec make_simulation(const CaseSpec& spec, const std::shared_ptr<const BeamModel>& beam);
 /// The vehicle–bridge run a case describes (needs [[vehicles]]); throws CaseError if it has none.
-[[nodiscard]] VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec, const BeamModel& beam);
+/// The run shares `beam`, as make_simulation's does.
+[[nodiscard]] VehicleSimulationSpec make_vehicle_simulation(const CaseSpec& spec,
+                                                            const std::shared_ptr<const BeamModel>& beam);
 
 }  // namespace vbi

@@ -147,9 +147,11 @@ struct RailTrainResult {
 /// beam without Δζ, the deck probes (acceleration with Probe::cutoff_Hz = the check's cut-off,
 /// deflection) and each car body's vertical acceleration; to the last wheel's leaving plus after_exit.
 [[nodiscard]] VehicleSimulationSpec rail_interaction_simulation(const RailSetup& s, std::size_t i, double speed);
-/// The moving-force run of real train `i`'s static axle loads at `speed` on `beam` (exact method).
-[[nodiscard]] SimulationSpec rail_interaction_forces_simulation(const RailSetup& s, const BeamModel& beam, std::size_t i,
-                                                                double speed);
+/// The moving-force run of real train `i`'s static axle loads at `speed` on `beam` (exact method;
+/// the run shares `beam`).
+[[nodiscard]] SimulationSpec rail_interaction_forces_simulation(const RailSetup& s,
+                                                                const std::shared_ptr<const BeamModel>& beam,
+                                                                std::size_t i, double speed);
 /// A real train's record hash: the case as loaded (its inputs include the train file), the train and the speed.
 [[nodiscard]] std::string rail_interaction_hash(const CaseInfo& info, const RailInteractionSetup& train, double speed);
 /// The exact bases of the moving-force comparison (without, with Δζ: null when not applicable).

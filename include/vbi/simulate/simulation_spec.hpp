@@ -59,7 +59,9 @@ struct BeamReduction {
 };
 
 struct SimulationSpec {
-  BeamModel beam;
+  /// The built beam: shared and immutable, never null in a valid spec. Copies of a spec (the
+  /// points of a sweep with the same beam) share one built beam instead of copying it.
+  std::shared_ptr<const BeamModel> beam;
   MovingLoadSpec load;
   IntegratorOptions integrator;
   BeamReduction reduction;

@@ -10,6 +10,7 @@
 // its centre is the body's centre of mass, the contact point is straight below it (the slope
 // of the deflected beam is neglected for the contact point and the force directions).
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,7 +70,10 @@ struct VehicleCase {
 };
 
 struct VehicleSimulationSpec {
-  BeamModel beam;
+  /// The built beam: shared and immutable, never null in a valid spec (a rigid bridge too: it
+  /// gives the deck's length). Copies of a spec (the points of a sweep with the same beam) share
+  /// one built beam instead of copying it.
+  std::shared_ptr<const BeamModel> beam;
   /// Rigid bridge: the same road with no beam dynamics (the surface stays at y = 0).
   bool rigid_bridge = false;
   BeamReduction reduction;
