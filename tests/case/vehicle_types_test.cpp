@@ -160,7 +160,7 @@ TEST(VehicleTypes, RailcarCountEqualsTheSameCarsGivenOneByOne) {
 // the coaches only in length and overhang, which place a car and are not in its model).
 TEST(VehicleTypes, EqualCarsOfATrainShareOneVehicleModel) {
   const CaseSpec counted = load_case_from_string(railcar_case(3), "a.toml");
-  const BeamModel beam = BeamModel::build(counted.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(counted.beam));
   const VehicleBridgeModel same(make_vehicle_simulation(counted, beam));
   ASSERT_EQ(same.vehicle_count(), 3U);
   EXPECT_EQ(same.distinct_vehicle_models(), 1U);
@@ -188,7 +188,7 @@ radius = "0.46 m"
   EXPECT_EQ(mixed.vehicle(1).model.bodies[0].mass_kg, 48800.0);
 
   const CaseSpec ice3 = load_case(std::string(VBI_SOURCE_DIR) + "/cases/trains/ice3.toml");
-  const BeamModel ice3_beam = BeamModel::build(ice3.beam);
+  const auto ice3_beam = std::make_shared<const BeamModel>(BeamModel::build(ice3.beam));
   const VehicleBridgeModel train(make_vehicle_simulation(ice3, ice3_beam));
   ASSERT_EQ(train.vehicle_count(), 8U);
   EXPECT_EQ(train.distinct_vehicle_models(), 2U);
@@ -216,7 +216,7 @@ vehicle = "coach"
 wheel = "car2.wheelset1"
 )";
   const CaseSpec c = load_case_from_string(railcar_case(2) + probes, "two.toml");
-  const BeamModel beam = BeamModel::build(c.beam);
+  const auto beam = std::make_shared<const BeamModel>(BeamModel::build(c.beam));
   VehicleSimulationSpec structured = make_vehicle_simulation(c, beam);
   structured.t_end_s = 0.7;  // car 2 enters at 0.36 s with car 1 on the deck; car 1 leaves at 0.6 s
   structured.integrator.rtol = 1e-6;
@@ -248,7 +248,7 @@ TEST(VehicleTypes, WhatARunReportsChangesNothingItComputes) {
     const CaseSpec a = load_case_from_string(shipped, "a.toml");
     const CaseSpec b = load_case_from_string(more_samples + extra_probes, "b.toml");
     const auto run = [](const CaseSpec& c) {
-      const BeamModel beam = BeamModel::build(c.beam);
+      const auto beam = std::make_shared<const BeamModel>(BeamModel::build(c.beam));
       return run_vehicle_simulation(make_vehicle_simulation(c, beam), nullptr);
     };
     const RunSummary ra = run(a), rb = run(b);
