@@ -1,5 +1,7 @@
 #include "vbi/mbd/generalized_force.hpp"
 
+#include "rotations.hpp"
+
 #include <fmt/format.h>
 
 namespace vbi::mbd {
@@ -23,14 +25,15 @@ struct Attachment {
   Vec2 vel = Vec2::Zero();
 };
 
-Attachment attachment(const ConstVecRef& q, const ConstVecRef* qd, BodyIndex body, const Vec2& point) {
+Attachment attachment(const ConstVecRef& q, const ConstVecRef* qd, BodyIndex body, const Vec2& point,
+                      detail::Rotations& rotations) {
   Attachment a;
   if (body == ground) {
     a.pos = point;
     return a;
   }
   const Eigen::Index k = coordinate_index(body, Coordinate::X);
-  a.u = rotation(q[k + 2]) * point;
+  a.u = rotations.of(body, q[k + 2]) * point;
   a.pos = Vec2(q[k], q[k + 1]) + a.u;
   if (qd != nullptr) a.vel = Vec2((*qd)[k], (*qd)[k + 1]) + (*qd)[k + 2] * perp(a.u);
   return a;
@@ -71,8 +74,10 @@ void generalized_force(const Model& model, const ConstVecRef& q, const ConstVecR
     g.segment<2>(x) += model.bodies[k].mass_kg * model.gravity_m_per_s2;
   }
   const auto& f = model.forces;
+  detail::Rotations rotations;  // each body's A(φ) once, however many springs it carries
   for (const auto& s : f.springs) {
-    const Attachment i = attachment(q, &qd, s.body_i, s.point_i_m), j = attachment(q, &qd, s.body_j, s.point_j_m);
+    const Attachment i = attachment(q, &qd, s.body_i, s.point_i_m, rotations);
+    const Attachment j = attachment(q, &qd, s.body_j, s.point_j_m, rotations);
     const SpringState st = spring_state(s, i, j, true, t);
     const double tension = s.stiffness_N_per_m * (st.length - s.free_length_m) + s.damping_N_s_per_m * st.rate +
                            s.actuator_force_N;
@@ -112,9 +117,10 @@ double potential_energy(const Model& model, const ConstVecRef& q) {
     v -= model.bodies[k].mass_kg * model.gravity_m_per_s2.dot(q.segment<2>(x));
   }
   const auto& f = model.forces;
+  detail::Rotations rotations;
   for (const auto& s : f.springs) {
-    const SpringState st = spring_state(s, attachment(q, nullptr, s.body_i, s.point_i_m),
-                                        attachment(q, nullptr, s.body_j, s.point_j_m), false, 0.0);
+    const SpringState st = spring_state(s, attachment(q, nullptr, s.body_i, s.point_i_m, rotations),
+                                        attachment(q, nullptr, s.body_j, s.point_j_m, rotations), false, 0.0);
     const double stretch = st.length - s.free_length_m;
     v += 0.5 * s.stiffness_N_per_m * stretch * stretch + s.actuator_force_N * st.length;
   }

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "rotations.hpp"
+
 namespace vbi::mbd {
 namespace {
 
@@ -23,30 +25,7 @@ struct PointKin {
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();  // A(phi)
 };
 
-// A(phi) of each body, computed on first use within one pass over the constraints (a body's
-// points are met several times; sin and cos were a tenth of a vehicle run). Bodies beyond the
-// fixed capacity are rotated point by point.
-class Rotations {
- public:
-  [[nodiscard]] const Eigen::Matrix2d& of(BodyIndex body, double phi) {
-    if (body >= kCapacity) {
-      spare_ = rotation(phi);
-      return spare_;
-    }
-    const auto b = static_cast<std::size_t>(body);
-    if (!known_[b]) {
-      matrices_[b] = rotation(phi);
-      known_[b] = true;
-    }
-    return matrices_[b];
-  }
-
- private:
-  static constexpr BodyIndex kCapacity = 32;
-  std::array<Eigen::Matrix2d, kCapacity> matrices_;
-  std::array<bool, kCapacity> known_{};
-  Eigen::Matrix2d spare_;
-};
+using detail::Rotations;
 
 // What to evaluate; null pointers are skipped. qd is needed only for gamma.
 struct Sink {

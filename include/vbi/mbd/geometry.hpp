@@ -35,8 +35,14 @@ inline constexpr Eigen::Index coordinates_per_body = 3;
 [[nodiscard]] const char* to_string(Coordinate c);
 
 [[nodiscard]] inline Eigen::Matrix2d rotation(double phi) {
+#if defined(__GLIBC__)
+  // glibc's sincos: one call for both, the same bits as std::cos and std::sin
+  double s = 0.0, c = 0.0;
+  ::sincos(phi, &s, &c);
+#else
   const double c = std::cos(phi);
   const double s = std::sin(phi);
+#endif
   Eigen::Matrix2d a;
   a << c, -s, s, c;
   return a;
