@@ -168,15 +168,15 @@ void evaluate_all(const Model& model, Sink s) {
   }
 }
 
-void check_rows(const Model& model, Eigen::Index rows, const char* what, const char* where) {
-  if (rows != constraint_count(model)) {
-    throw ModelError(fmt::format("{}: {} has {} rows, the model has {} constraint equations", where, what, rows,
-                                 constraint_count(model)));
+// m: the model's constraint_count (counted once by the caller: it visits every constraint).
+void check_rows(Eigen::Index m, Eigen::Index rows, const char* what, const char* where) {
+  if (rows != m) {
+    throw ModelError(fmt::format("{}: {} has {} rows, the model has {} constraint equations", where, what, rows, m));
   }
 }
 
-void check_jacobian_shape(const Model& model, const MatRef& phi_q, const char* where) {
-  check_rows(model, phi_q.rows(), "phi_q", where);
+void check_jacobian_shape(const Model& model, Eigen::Index m, const MatRef& phi_q, const char* where) {
+  check_rows(m, phi_q.rows(), "phi_q", where);
   if (phi_q.cols() != coordinate_count(model)) {
     throw ModelError(fmt::format("{}: phi_q has {} columns, the model has {} coordinates", where, phi_q.cols(),
                                  coordinate_count(model)));
@@ -194,28 +194,29 @@ void check_coordinate_size(const Model& model, const ConstVecRef& v, const char*
 
 void constraint_residual(const Model& model, const ConstVecRef& q, double t, VecRef phi) {
   check_coordinate_size(model, q, "q", "constraint_residual");
-  check_rows(model, phi.size(), "phi", "constraint_residual");
+  check_rows(constraint_count(model), phi.size(), "phi", "constraint_residual");
   evaluate_all(model, Sink{q, nullptr, t, &phi, nullptr, nullptr, nullptr});
 }
 
 void constraint_jacobian(const Model& model, const ConstVecRef& q, double t, MatRef phi_q) {
   check_coordinate_size(model, q, "q", "constraint_jacobian");
-  check_jacobian_shape(model, phi_q, "constraint_jacobian");
+  check_jacobian_shape(model, constraint_count(model), phi_q, "constraint_jacobian");
   phi_q.setZero();
   evaluate_all(model, Sink{q, nullptr, t, nullptr, &phi_q, nullptr, nullptr});
 }
 
 void constraint_time_derivative(const Model& model, const ConstVecRef& q, double t, VecRef phi_t) {
   check_coordinate_size(model, q, "q", "constraint_time_derivative");
-  check_rows(model, phi_t.size(), "phi_t", "constraint_time_derivative");
+  check_rows(constraint_count(model), phi_t.size(), "phi_t", "constraint_time_derivative");
   evaluate_all(model, Sink{q, nullptr, t, nullptr, nullptr, &phi_t, nullptr});
 }
 
 void constraint_terms(const Model& model, const ConstVecRef& q, double t, VecRef phi, MatRef phi_q, VecRef phi_t) {
   check_coordinate_size(model, q, "q", "constraint_terms");
-  check_rows(model, phi.size(), "phi", "constraint_terms");
-  check_jacobian_shape(model, phi_q, "constraint_terms");
-  check_rows(model, phi_t.size(), "phi_t", "constraint_terms");
+  const Eigen::Index m = constraint_count(model);
+  check_rows(m, phi.size(), "phi", "constraint_terms");
+  check_jacobian_shape(model, m, phi_q, "constraint_terms");
+  check_rows(m, phi_t.size(), "phi_t", "constraint_terms");
   phi_q.setZero();
   evaluate_all(model, Sink{q, nullptr, t, &phi, &phi_q, &phi_t, nullptr});
 }
@@ -223,7 +224,7 @@ void constraint_terms(const Model& model, const ConstVecRef& q, double t, VecRef
 void acceleration_rhs(const Model& model, const ConstVecRef& q, const ConstVecRef& qd, double t, VecRef gamma) {
   check_coordinate_size(model, q, "q", "acceleration_rhs");
   check_coordinate_size(model, qd, "qd", "acceleration_rhs");
-  check_rows(model, gamma.size(), "gamma", "acceleration_rhs");
+  check_rows(constraint_count(model), gamma.size(), "gamma", "acceleration_rhs");
   evaluate_all(model, Sink{q, &qd, t, nullptr, nullptr, nullptr, &gamma});
 }
 
