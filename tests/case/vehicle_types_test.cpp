@@ -83,6 +83,18 @@ radius = "0.46 m"
   return text;
 }
 
+// Mid-span deflection and the second coach's leading wheel force, for two counted coaches.
+constexpr const char* two_coach_probes = R"(
+[[probes]]
+name = "midspan"
+x = "10 m"
+[[probes]]
+name = "car2_axle1"
+quantity = "contact_force"
+vehicle = "coach"
+wheel = "car2.wheelset1"
+)";
+
 std::string error_of(const std::string& text) {
   try {
     (void)load_case_from_string(text, "case.toml");
@@ -205,17 +217,7 @@ radius = "0.46 m"
 // gather over its ~10⁴ steps. (A kept block that no longer fits, of the wrong size or with the
 // wrong wheels on the deck, stalls the Newton iteration and fails the run or the status check.)
 TEST(VehicleTypes, KeptJacobiansOfCarsAnEventDidNotTouchGiveTheDenseSolvesAnswer) {
-  const std::string probes = R"(
-[[probes]]
-name = "midspan"
-x = "10 m"
-[[probes]]
-name = "car2_axle1"
-quantity = "contact_force"
-vehicle = "coach"
-wheel = "car2.wheelset1"
-)";
-  const CaseSpec c = load_case_from_string(railcar_case(2) + probes, "two.toml");
+  const CaseSpec c = load_case_from_string(railcar_case(2) + two_coach_probes, "two.toml");
   const auto beam = std::make_shared<const BeamModel>(BeamModel::build(c.beam));
   VehicleSimulationSpec structured = make_vehicle_simulation(c, beam);
   structured.t_end_s = 0.7;  // car 2 enters at 0.36 s with car 1 on the deck; car 1 leaves at 0.6 s
@@ -278,17 +280,7 @@ name = "extra_body"
 quantity = "ay"
 body = "sprung"
 )");
-  const std::string probes = R"(
-[[probes]]
-name = "midspan"
-x = "10 m"
-[[probes]]
-name = "car2_axle1"
-quantity = "contact_force"
-vehicle = "coach"
-wheel = "car2.wheelset1"
-)";
-  const std::string coaches = replace(railcar_case(2), "t_end = \"0.3 s\"", "t_end = \"0.7 s\"") + probes;
+  const std::string coaches = replace(railcar_case(2), "t_end = \"0.3 s\"", "t_end = \"0.7 s\"") + two_coach_probes;
   check("two coaches", coaches, replace(coaches, "t_end = \"0.7 s\"", "t_end = \"0.7 s\"\nsamples = 1733"),
         R"(
 [[probes]]
