@@ -34,6 +34,7 @@
 
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/beam/modes.hpp"
+#include "vbi/case/error_estimate_runs.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/physics_check.hpp"
 #include "vbi/interrupted.hpp"
@@ -127,6 +128,20 @@ PreparedRun prepare(const Case& c, const std::shared_ptr<const vbi::BeamModel>& 
 }
 
 PreparedRun prepare(const Case& c) { return prepare(c, build_beam(c)); }
+
+// [output] error_estimate: the refined runs (vbi/case/error_estimate_runs.hpp), as vbi run does;
+// when one of them does not finish, the summary says failed with its message.
+void add_error_estimate(const vbi::CaseSpec& spec, vbi::RunSummary& s, const std::atomic<bool>* stop) {
+  if (!spec.output.error_estimate || s.status != vbi::RunStatus::Ok) return;
+  const vbi::ErrorEstimateOutcome e =
+      vbi::run_error_estimate(spec, s, [stop](const vbi::CaseSpec& c) { return vbi::run_case(c, stop); });
+  if (e.estimate) {
+    s.error_estimate = e.estimate;
+    return;
+  }
+  s.status = e.status == vbi::RunStatus::Ok ? vbi::RunStatus::Failed : e.status;
+  s.message = e.message;
+}
 
 // The summary's warnings: the sanity pass before the run, then over its results.
 void add_warnings(vbi::RunSummary& summary, const PreparedRun& prepared, const Case& c) {
@@ -272,6 +287,7 @@ Result run(const CaseArg& arg, const std::vector<std::string>& overrides, bool c
       const py::gil_scoped_release release;
       prepared = prepare(c);
       summary = prepared.run(&history, stop.flag(), reporting);
+      add_error_estimate(c.spec, summary, stop.flag());
       add_warnings(summary, prepared, c);
     }
     if (progress_error) std::rethrow_exception(progress_error);
@@ -353,12 +369,14 @@ std::vector<PointRun> run_points(const std::vector<Case>& cases, int jobs, const
           const vbi::SimulationSpec sim = vbi::make_simulation(c.spec, beam);
           p.context = vbi::SummaryContext{sim.t_end_s, vbi::representation_of(sim), sim.integrator};
           p.summary = vbi::run_exact(sim, *basis_for(sim), nullptr, stop);
+          add_error_estimate(c.spec, p.summary, stop);
           for (const auto& w : vbi::physics_warnings_before(c.spec, *beam)) p.summary.warnings.push_back(w.text());
           for (const auto& w : vbi::physics_warnings_after(c.spec, p.summary)) p.summary.warnings.push_back(w.text());
         } else {
           const PreparedRun prepared = prepare(c, beam_for(c));
           p.context = prepared.context;
           p.summary = prepared.run(nullptr, stop, vbi::RunProgress{});
+          add_error_estimate(c.spec, p.summary, stop);
           add_warnings(p.summary, prepared, c);
         }
       } catch (...) {

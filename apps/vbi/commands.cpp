@@ -24,6 +24,7 @@
 #include "vbi/case/case_profile.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/beam/static_response.hpp"
+#include "vbi/case/error_estimate_runs.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/physics_check.hpp"
 #include "vbi/interrupted.hpp"
@@ -198,10 +199,45 @@ int statics(const CommonOptions& o) {
 
 namespace {
 
+/// "1.2030 ± 0.0110": the error to three significant digits, the value to the same decimal.
+std::string with_error(double value, double error) {
+  if (!(error > 0.0) || !std::isfinite(error)) return fmt::format("{:.6f} ± 0", value);
+  const int decimals = std::clamp(2 - static_cast<int>(std::floor(std::log10(error))), 0, 12);
+  return fmt::format("{:.{}f} ± {:.{}f}", value, decimals, error, decimals);
+}
+
+const ProbeErrorEstimate* estimate_of(const RunSummary& s, const std::string& probe) {
+  if (!s.error_estimate) return nullptr;
+  for (const auto& e : s.error_estimate->probes) {
+    if (e.probe == probe) return &e;
+  }
+  return nullptr;
+}
+
+void print_error_estimate(const ErrorEstimate& e) {
+  fmt::print("  error estimate: {} elements a span, order {:.3g} ({}){}; {} more runs, {:.3f} s\n",
+             fmt::join(e.elements_per_span, ", "), e.order,
+             e.order_observed                      ? "observed"
+             : e.elements_per_span.size() == 3 ? "the finer meshes agree"
+                                                 : "the element's, assumed",
+             e.rtol.size() == 2 ? fmt::format(", rtol {:g} against {:g}", e.rtol[0], e.rtol[1]) : "", e.refined_runs,
+             e.wall_time_s);
+}
+
 void print_summary(const RunSummary& s) {
   for (const auto& p : s.probes) {
-    fmt::print("  {:<14} max {:+.6e}  min {:+.6e} {}", p.probe.name, p.max.value, p.min.value, p.unit);
-    if (p.impact_factor) fmt::print("   IF {:.6f} (t = {:.6g} s)", p.impact_factor->value, p.impact_factor->t_s);
+    const ProbeErrorEstimate* e = estimate_of(s, p.probe.name);
+    if (e != nullptr) {
+      fmt::print("  {:<14} max {:+.6e} ± {:.2g}  min {:+.6e} ± {:.2g} {}", p.probe.name, p.max.value, e->max.error,
+                 p.min.value, e->min.error, p.unit);
+    } else {
+      fmt::print("  {:<14} max {:+.6e}  min {:+.6e} {}", p.probe.name, p.max.value, p.min.value, p.unit);
+    }
+    if (p.impact_factor && e != nullptr && e->impact_factor) {
+      fmt::print("   IF {} (t = {:.6g} s)", with_error(p.impact_factor->value, e->impact_factor->error), p.impact_factor->t_s);
+    } else if (p.impact_factor) {
+      fmt::print("   IF {:.6f} (t = {:.6g} s)", p.impact_factor->value, p.impact_factor->t_s);
+    }
     if (p.impact_factor_total) fmt::print("   IF total {:.6f}", p.impact_factor_total->value);
     if (p.cutoff_Hz) fmt::print("   ({} modes up to {:.6g} Hz)", p.modes_counted, *p.cutoff_Hz);
     fmt::print("\n");
@@ -223,6 +259,7 @@ void print_summary(const RunSummary& s) {
                "outside the model and are not used in the extremes\n",
                *s.valid_until_s);
   }
+  if (s.error_estimate) print_error_estimate(*s.error_estimate);
   if (s.closed_form) {
     fmt::print("  exact modal solution: {} modes, {} closed-form segments, {:.3f} s wall\n", s.beam_coordinates,
                s.stats.steps, s.wall_time_s);
@@ -257,6 +294,14 @@ int run(const CommonOptions& o) {
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_bad_input;
+  }
+  if (loaded->spec.output.error_estimate) {
+    try {
+      (void)plan_error_estimate(loaded->spec);  // a case it cannot refine is refused before any work
+    } catch (const CaseError& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return exit_bad_input;
+    }
   }
   const std::vector<PhysicsWarning> before = physics_warnings_before(loaded->spec, *loaded->beam);
   if (report_warnings(o, before)) return exit_bad_input;
@@ -295,6 +340,23 @@ int run(const CommonOptions& o) {
     if (csv) csv->finish();
     if (h5) h5->finish(history_attributes(h5->columns(), summary, loaded->spec.info));
     if (animation) animation->finish();
+    // The error bar: the refined runs, after the case's own (its history is complete).
+    std::optional<ErrorEstimateOutcome> estimate;
+    if (loaded->spec.output.error_estimate && summary.status == RunStatus::Ok) {
+      const CaseRunner runner = [&](const CaseSpec& c) {
+        const auto beam = c.beam == loaded->spec.beam ? loaded->beam : std::make_shared<const BeamModel>(BeamModel::build(c.beam));
+        const PollingScope polling;
+        return prepare_run(c, beam).run(nullptr, stop_flag(), RunProgress{});
+      };
+      estimate = run_error_estimate(loaded->spec, summary, runner, [&](const std::string& label) {
+        if (!o.quiet) fmt::print(stderr, "error estimate: running {}\n", label);
+      });
+      summary.error_estimate = estimate->estimate;
+      if (!estimate->estimate) {  // the run asked for did not finish: its summary says so
+        summary.status = estimate->status == RunStatus::Ok ? RunStatus::Failed : estimate->status;
+        summary.message = estimate->message;
+      }
+    }
     const std::vector<PhysicsWarning> after = physics_warnings_after(loaded->spec, summary);
     for (const auto* list : {&before, &after}) {
       for (const PhysicsWarning& w : *list) summary.warnings.push_back(w.text());

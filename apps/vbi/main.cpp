@@ -77,6 +77,11 @@ int main(int argc, char** argv) {
   run->add_flag("-v,--verbose", options.verbose, "Print the integrator's statistics in full");
   run->add_flag("--vtk", options.vtk,
                 "Also write a ParaView animation: DIR/animation.pvd indexing DIR/vtk/*.vtu (deformed beam, vehicle bodies)");
+  bool error_estimate = false;
+  const char* error_estimate_help =
+      "Run the case again on 2N (and 4N) elements a span and at rtol / 10: every probe's extremes and impact factor "
+      "get an error bar in summary.json (the same as --set output.error_estimate=true)";
+  run->add_flag("--error-estimate", error_estimate, error_estimate_help);
   run->footer("Example: vbi run cases/moving_load_ss.toml --set load.speed=\"100 km/h\" -o results/fast");
   vbi::cli::SweepOptions sweep_options;
   auto* sweep = app.add_subcommand("sweep", "Run a case over a grid of values; writes sweep.csv");
@@ -94,6 +99,7 @@ int main(int argc, char** argv) {
                     "Merge these shard directories (--merge A B C, after the case) into DIR/sweep.csv instead of running")
       ->allow_extra_args(true)
       ->check(CLI::ExistingDirectory);
+  sweep->add_flag("--error-estimate", error_estimate, error_estimate_help);
   sweep->add_flag("--scan", sweep_options.scan,
                   "Each point is a drive-by scan (vbi scan): sweep.csv adds each signal's strongest line "
                   "(scan.<signal>.peak_Hz, its error against the bridge's f1, .peak_error) for identification statistics");
@@ -170,6 +176,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  // As the key: a sweep's records then know that they carry the estimate (--resume).
+  if (error_estimate) options.overrides.emplace_back("output.error_estimate=true");
   const std::string& subject = options.case_path;
   if (check->parsed()) return guarded("check", subject, [&] { return vbi::cli::check(options); });
   if (modes->parsed()) return guarded("modes", subject, [&] { return vbi::cli::modes(options); });

@@ -58,6 +58,11 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   try {
     text = read_case_text(o.case_path);
     CaseSpec spec = load_case_from_string(text, o.case_path, o.overrides);
+    if (spec.output.error_estimate) {
+      fmt::print(stderr, "error: {}: output.error_estimate: vbi rail does not estimate errors yet (vbi run and vbi "
+                         "sweep do); leave it out for the check\n", o.case_path);
+      return exit_bad_input;
+    }
     if (!spec.rail) {
       fmt::print(stderr, "error: {}: no [rail] table: vbi rail runs the EN 1991-2 check it describes (see docs/rail.md)\n",
                  o.case_path);

@@ -24,6 +24,10 @@ int scan(const CommonOptions& o, const ScanOptions& so) {
   const auto loaded = load_case_and_beam(o);
   if (!loaded) return exit_bad_input;
   const CaseSpec& spec = loaded->spec;
+  if (spec.output.error_estimate) {
+    fmt::print(stderr, "error: {}: output.error_estimate: a scan takes no error estimate (vbi run does)\n", o.case_path);
+    return exit_bad_input;
+  }
   if (!spec.vehicles) {
     fmt::print(stderr, "error: {}: vbi scan needs [[vehicles]] (a moving load has no vehicle to measure on)\n",
                o.case_path);

@@ -23,6 +23,7 @@
 #include "sweep_plan.hpp"
 #include "sweep_record.hpp"
 #include "written_files.hpp"
+#include "vbi/case/error_estimate_runs.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/sweep_grid.hpp"
 #include "vbi/output/atomic_file.hpp"
@@ -224,35 +225,53 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
   const auto sweep_start = std::chrono::steady_clock::now();
   // The exact method's modal basis depends on the beam and probes only: a sweep over speeds or
   // forces builds it once (a new one when a point changes the beam). Built outside the lock.
+  // The last few are kept: an error estimate's points alternate between 3 meshes.
+  constexpr std::size_t kept = 4;
   std::mutex basis_mutex;
-  std::shared_ptr<const ExactModalBasis> basis;
+  std::vector<std::shared_ptr<const ExactModalBasis>> bases;
   auto basis_for = [&](const SimulationSpec& sim) {
     {
       const std::lock_guard lock(basis_mutex);
-      if (basis && basis->fits(sim)) return basis;
+      for (const auto& b : bases) {
+        if (b->fits(sim)) return b;
+      }
     }
     auto fresh = std::make_shared<const ExactModalBasis>(sim);
     const std::lock_guard lock(basis_mutex);
-    basis = fresh;
+    if (bases.size() == kept) bases.erase(bases.begin());
+    bases.push_back(fresh);
     return fresh;
   };
   // Likewise the beam model, when a point leaves the beam's description unchanged.
-  std::shared_ptr<const BeamModel> beam_model;
+  std::vector<std::shared_ptr<const BeamModel>> beam_models;
   auto beam_for = [&](const BeamDescription& d) {
     {
       const std::lock_guard lock(basis_mutex);
-      if (beam_model && beam_model->description() == d) return beam_model;
+      for (const auto& b : beam_models) {
+        if (b->description() == d) return b;
+      }
     }
     auto fresh = std::make_shared<const BeamModel>(BeamModel::build(d));
     const std::lock_guard lock(basis_mutex);
-    beam_model = fresh;
+    if (beam_models.size() == kept) beam_models.erase(beam_models.begin());
+    beam_models.push_back(fresh);
     return fresh;
+  };
+  // One run of a point's case (or of its error estimate's refined cases), on the shared beam.
+  auto run_one = [&](const CaseSpec& spec) -> RunSummary {
+    const auto beam = beam_for(spec.beam);
+    if (spec.load && spec.integrator.method == IntegrationMethod::Exact) {
+      const SimulationSpec sim = make_simulation(spec, beam);
+      return run_exact(sim, *basis_for(sim), nullptr, stop_flag());
+    }
+    return prepare_run(spec, beam).run(nullptr, stop_flag(), RunProgress{});
   };
   // Every point's run shares the beam beam_for gives it (not a copy).
   auto run_point = [&](const CaseSpec& spec) -> SweepOutcome {
-    const auto beam = beam_for(spec.beam);
     if (sw.scan) {
+      if (spec.output.error_estimate) throw std::runtime_error("--scan: a scan point takes no error estimate");
       if (!spec.vehicles) throw std::runtime_error("--scan: the case has no [[vehicles]] to scan from");
+      const auto beam = beam_for(spec.beam);
       DriveByOptions options;
       options.modes = spec.modes;
       const DriveByScan scan = run_drive_by_scan(make_vehicle_simulation(spec, beam), options, stop_flag());
@@ -261,12 +280,13 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       for (SummaryScalar& x : drive_by_scalars(scan)) scalars.push_back(std::move(x));
       return {to_string(scan.run.status), scan.run.message, std::move(scalars)};
     }
-    auto outcome = [](const RunSummary& s) { return SweepOutcome{to_string(s.status), s.message, summary_scalars(s)}; };
-    if (spec.load && spec.integrator.method == IntegrationMethod::Exact) {
-      const SimulationSpec sim = make_simulation(spec, beam);
-      return outcome(run_exact(sim, *basis_for(sim), nullptr, stop_flag()));
+    RunSummary s = run_one(spec);
+    if (spec.output.error_estimate && s.status == RunStatus::Ok) {
+      const ErrorEstimateOutcome e = run_error_estimate(spec, s, run_one);
+      if (!e.estimate) return {to_string(e.status == RunStatus::Ok ? RunStatus::Failed : e.status), e.message, {}};
+      s.error_estimate = e.estimate;
     }
-    return outcome(prepare_run(spec, beam).run(nullptr, stop_flag(), RunProgress{}));
+    return SweepOutcome{to_string(s.status), s.message, summary_scalars(s)};
   };
   auto worker = [&] {
     for (std::size_t j = next++; j < mine.size() && !stop_requested(); j = next++) {

@@ -708,6 +708,9 @@ void read_output(TableReader& t, OutputSpec& out) {
   if (out.interval_s && t.has("samples")) t.fail("samples", "give either 'interval' or 'samples', not both");
   out.max_rows = t.integer_or("max_rows", out.max_rows, 1, 1'000'000'000'000LL);
   out.format = t.enum_or("format", history_format_names, HistoryFormat::Csv);
+  out.error_estimate = t.boolean_or("error_estimate", false);
+  if (t.has("error_estimate_meshes")) out.error_estimate_meshes = static_cast<int>(t.integer_or("error_estimate_meshes", 2, 2, 3));
+  out.error_tolerance = t.optional_quantity("error_tolerance", dim::dimensionless, Range::positive());
   t.finish();
 }
 

@@ -156,6 +156,31 @@ std::vector<PhysicsWarning> physics_warnings_after(const CaseSpec& spec, const R
       }
     }
   }
+  // The error bar against output.error_tolerance (relative: of |IF| for the impact factor, of the
+  // probe's largest |value| for its extremes). An estimate equal to the tolerance passes, and so
+  // does one within rounding of it (4 ulp): tol × value is how the user reads the bound.
+  if (spec.output.error_tolerance && summary.error_estimate) {
+    const double tol = *spec.output.error_tolerance;
+    for (const ProbeErrorEstimate& e : summary.error_estimate->probes) {
+      const auto p = std::find_if(summary.probes.begin(), summary.probes.end(),
+                                  [&](const ProbeSummary& q) { return q.probe.name == e.probe; });
+      if (p == summary.probes.end()) continue;
+      const double scale = std::max(std::abs(p->max.value), std::abs(p->min.value));
+      auto check = [&](const char* what, double value, double error, double of) {
+        constexpr double rounding = 4.0 * std::numeric_limits<double>::epsilon();
+        if (!(of > 0.0) || !(error > tol * of * (1.0 + rounding))) return;
+        out.push_back({"output.error_tolerance",
+                       fmt::format("probe {}: {} {:.6g} has an estimated error of {:.3g}, {:.3g} % of {:.6g}: above "
+                                   "the tolerance of {:g} % (refine beam.elements_per_span or tighten integrator.rtol)",
+                                   e.probe, what, value, error, 100.0 * error / of, of, 100.0 * tol)});
+      };
+      if (e.impact_factor && p->impact_factor) {
+        check("impact factor", p->impact_factor->value, e.impact_factor->error, std::abs(p->impact_factor->value));
+      }
+      check("max", p->max.value, e.max.error, scale);
+      check("min", p->min.value, e.min.error, scale);
+    }
+  }
   return out;
 }
 

@@ -83,6 +83,36 @@ Json integrator_json(const RunSummary& s, const IntegratorOptions& options) {
   return j;
 }
 
+// A probe's error bar (vbi/simulate/error_estimate.hpp): the absolute errors, the meshes'
+// extrapolated values, and the two parts of each error.
+void add_error_estimate(const ProbeErrorEstimate& e, Json& j) {
+  Json error, extrapolated, mesh, tolerance;
+  auto put = [&](const char* name, const QuantityError& q) {
+    error[name] = q.error;
+    extrapolated[name] = q.extrapolated;
+    mesh[name] = q.mesh_error;
+    tolerance[name] = q.tolerance_error;
+  };
+  if (e.impact_factor) put("impact_factor", *e.impact_factor);
+  put("min", e.min);
+  put("max", e.max);
+  j["error_estimate"] = std::move(error);
+  j["extrapolated"] = std::move(extrapolated);
+  j["error_parts"] = Json{{"mesh", std::move(mesh)}, {"tolerance", std::move(tolerance)}};
+}
+
+Json error_estimate_json(const ErrorEstimate& e) {
+  Json j;
+  j["elements_per_span"] = e.elements_per_span;
+  j["observed_order"] = e.observed_order ? Json(*e.observed_order) : Json(nullptr);
+  j["order"] = e.order;
+  j["order_source"] = e.order_observed ? "observed" : (e.elements_per_span.size() == 3 ? "converged" : "known");
+  j["rtol"] = e.rtol;
+  j["refined_runs"] = e.refined_runs;
+  j["wall_time_s"] = e.wall_time_s;
+  return j;
+}
+
 }  // namespace
 
 const char* to_string(BeamRepresentation representation) {
@@ -118,6 +148,12 @@ std::string summary_json(const RunSummary& s, const SummaryContext& spec, const 
   j["beam"]["modal_frequencies_Hz"] = s.modal_frequencies_Hz;
   j["probes"] = Json::object();
   for (const ProbeSummary& p : s.probes) j["probes"][p.probe.name] = probe_json(p);
+  if (s.error_estimate) {
+    for (const ProbeErrorEstimate& e : s.error_estimate->probes) {
+      if (j["probes"].contains(e.probe)) add_error_estimate(e, j["probes"][e.probe]);
+    }
+    j["error_estimate"] = error_estimate_json(*s.error_estimate);
+  }
   j["contact"] = contact_json(s);
   j["integrator"] = integrator_json(s, spec.integrator);
   j["warnings"] = s.warnings;
@@ -138,6 +174,15 @@ std::vector<SummaryScalar> summary_scalars(const RunSummary& s) {
     out.push_back({n + "_static_max", p.static_extreme.value_or(nan)});
     out.push_back({n + "_impact_factor", p.impact_factor ? p.impact_factor->value : nan});
     out.push_back({n + "_impact_factor_total", p.impact_factor_total ? p.impact_factor_total->value : nan});
+  }
+  // With an error estimate: each probe's errors after its own columns above (sweep.csv).
+  if (s.error_estimate) {
+    for (const ProbeErrorEstimate& e : s.error_estimate->probes) {
+      out.push_back({e.probe + "_impact_factor_error", e.impact_factor ? e.impact_factor->error : nan});
+      out.push_back({e.probe + "_impact_factor_extrapolated", e.impact_factor ? e.impact_factor->extrapolated : nan});
+      out.push_back({e.probe + "_max_error", e.max.error});
+      out.push_back({e.probe + "_min_error", e.min.error});
+    }
   }
   out.push_back({"valid_until_s", s.valid_until_s.value_or(nan)});
   out.push_back({"min_contact_force_N", s.min_contact_force_N.value_or(nan)});

@@ -36,6 +36,14 @@ struct OutputSpec {
   int samples = 400;
   long long max_rows = 10'000'000;  ///< history rows a run may write (a plan check, output.max_rows)
   HistoryFormat format = HistoryFormat::Csv;
+  /// error_estimate: the run again on refined meshes and at rtol / 10, every probe's values with
+  /// an error bar (vbi/case/error_estimate_runs.hpp; vbi run --error-estimate does the same).
+  bool error_estimate = false;
+  /// error_estimate_meshes: 2 (N, 2N) or 3 (N, 2N, 4N); 0 = the default (3 for the exact method,
+  /// 2 for step-integrated runs, whose 4N run costs 4-5 runs).
+  int error_estimate_meshes = 0;
+  /// error_tolerance (relative): a physics warning when an estimate exceeds it.
+  std::optional<double> error_tolerance;
 };
 
 struct CaseSpec {

@@ -10,6 +10,7 @@
 #include "vbi/enum_names.hpp"
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/simulate/coupled_system.hpp"
+#include "vbi/simulate/error_estimate.hpp"
 #include "vbi/simulate/simulation_spec.hpp"
 
 namespace vbi {
@@ -105,6 +106,8 @@ struct RunSummary {
   double wall_time_s = 0.0;
   /// Physics warnings ("key: message"), filled by the caller's sanity pass (vbi/case/physics_check.hpp).
   std::vector<std::string> warnings;
+  /// The error bar of the probes' values, when asked for (vbi/case/error_estimate_runs.hpp).
+  std::optional<ErrorEstimate> error_estimate;
 };
 
 /// What run_coupled needs besides the system.

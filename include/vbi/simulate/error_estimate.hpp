@@ -1,0 +1,71 @@
+#pragma once
+// The error bar of a run's answers: each probe's extremes and impact factor on the case's mesh
+// of N elements a span, against the same run on 2N (and 4N) elements and at a tenth of its
+// tolerances. The refined runs themselves are the case room's (vbi/case/error_estimate_runs.hpp);
+// this header holds what they produce and the arithmetic of Richardson extrapolation.
+//
+// Mesh part. Values v₁, v₂ (, v₃) on N, 2N (, 4N) elements converge as v(h) = v∞ + C hᵖ:
+//   two meshes, a known order p:  v∞ ≈ v₂ + (v₂ − v₁) / (2ᵖ − 1)
+//   three meshes:                 p = log₂(|v₂ − v₁| / |v₃ − v₂|), v∞ ≈ v₃ + (v₃ − v₂) / (2ᵖ − 1)
+// and the error of the run's own value is |v₁ − v∞|.
+// Tolerance part (step-integrated methods): |v(rtol) − v(rtol / 10)| on the case's mesh.
+// The estimate is their sum.
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace vbi {
+
+/// One quantity's estimate: absolute, in the quantity's unit.
+struct QuantityError {
+  double error = 0.0;            ///< mesh + tolerance
+  double mesh_error = 0.0;       ///< |v₁ − v∞|
+  double tolerance_error = 0.0;  ///< |v(rtol) − v(rtol / 10)|; 0 for the exact method
+  double extrapolated = 0.0;     ///< v∞ of the meshes (Richardson)
+};
+
+struct ProbeErrorEstimate {
+  std::string probe;
+  QuantityError max, min;
+  std::optional<QuantityError> impact_factor;
+};
+
+struct ErrorEstimate {
+  std::vector<int> elements_per_span;  ///< N, 2N (, 4N)
+  /// From three meshes: the order pooled over every probe quantity (below); absent with two.
+  std::optional<double> observed_order;
+  double order = 0.0;          ///< the order the extrapolation used
+  bool order_observed = false;  ///< observed (clamped to the range below) or the element's known one
+  std::vector<double> rtol;    ///< the case's, and the tight run's (step-integrated methods only)
+  std::vector<ProbeErrorEstimate> probes;  ///< in the run's probe order
+  int refined_runs = 0;
+  double wall_time_s = 0.0;  ///< of the refined runs together
+};
+
+/// The order a two-mesh estimate assumes: the Hermite beam element's. Its deflections and
+/// frequencies converge as h⁴, its curvatures as h²; 2 is the cautious choice (with it the
+/// estimate is at most 25 % larger than with 4), and the observed orders of the moving-load
+/// impact factors lie between 2.3 and 3.8 (docs/validation.md).
+inline constexpr double known_mesh_order = 2.0;
+/// Observed orders are clamped to [1, 8]: below 1 the meshes are not converging (the
+/// extrapolation then moves a full difference beyond the finest), above 8 the two finer values
+/// agree to rounding or to their tolerance and the finest is taken as converged.
+inline constexpr double min_observed_order = 1.0;
+inline constexpr double max_observed_order = 8.0;
+
+/// The observed order of values coarse to fine on meshes refined by 2, pooled: log₂ of
+/// Σ |v₂ − v₁| / s over Σ |v₃ − v₂| / s for every quantity (triples, each with its scale s > 0).
+/// Absent when the sums give no order (every difference 0, or the finer ones all 0).
+struct MeshTriple {
+  double coarse = 0.0, middle = 0.0, fine = 0.0;
+  double scale = 1.0;
+};
+[[nodiscard]] std::optional<double> pooled_observed_order(std::span<const MeshTriple> triples);
+
+/// v∞ of values coarse to fine (two or three, meshes refined by 2) at order p > 0; throws
+/// std::invalid_argument otherwise.
+[[nodiscard]] double richardson_extrapolate(std::span<const double> coarse_to_fine, double order);
+
+}  // namespace vbi

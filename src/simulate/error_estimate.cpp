@@ -1,0 +1,26 @@
+#include "vbi/simulate/error_estimate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vbi {
+
+std::optional<double> pooled_observed_order(std::span<const MeshTriple> triples) {
+  double coarse = 0.0, fine = 0.0;
+  for (const MeshTriple& t : triples) {
+    if (!(t.scale > 0.0) || !std::isfinite(t.coarse) || !std::isfinite(t.middle) || !std::isfinite(t.fine)) continue;
+    coarse += std::abs(t.middle - t.coarse) / t.scale;
+    fine += std::abs(t.fine - t.middle) / t.scale;
+  }
+  if (!(coarse > 0.0) || !(fine > 0.0)) return std::nullopt;
+  return std::log2(coarse / fine);
+}
+
+double richardson_extrapolate(std::span<const double> v, double order) {
+  if (v.size() < 2 || v.size() > 3) throw std::invalid_argument("richardson_extrapolate: two or three values");
+  if (!(order > 0.0)) throw std::invalid_argument("richardson_extrapolate: the order must be > 0");
+  const double finest = v[v.size() - 1], next = v[v.size() - 2];
+  return finest + (finest - next) / (std::exp2(order) - 1.0);
+}
+
+}  // namespace vbi
