@@ -347,6 +347,20 @@ def test_scan_gives_what_vbi_scan_writes(tmp_path):
     assert len(sig["t_s"]) == len(sig["value"]) == result["summary"]["signals"]["car.mass.ay"]["samples"]
 
 
+def test_error_estimate_from_python_equals_the_cli_summary(tmp_path):
+    # [output] error_estimate through vbi.run gives vbi run --error-estimate's summary: the same
+    # refined runs (4, 8, 16 elements, exact method), the same error bars to the last digit.
+    result = vbi.run(TABLE1, ["output.error_estimate=true"])
+    r = cli("run", TABLE1, "--error-estimate", "-q", "-o", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert result.summary["error_estimate"]["elements_per_span"] == [4, 8, 16]
+    assert result.summary["probes"]["midspan"]["error_estimate"] == on_disk["probes"]["midspan"]["error_estimate"]
+    assert result.summary["probes"]["midspan"]["error_estimate"]["impact_factor"] > 0
+    points = vbi.sweep(TABLE1, "load.speed", ["200 m/s", "400 m/s"], overrides=["output.error_estimate=true"])
+    assert all(p["probes"]["midspan"]["error_estimate"]["impact_factor"] > 0 for p in points)
+
+
 def test_scan_of_a_moving_load_is_bad_input():
     with pytest.raises(vbi.CaseError, match=r"vbi.scan needs \[\[vehicles\]\]"):
         vbi.scan(TABLE1)
