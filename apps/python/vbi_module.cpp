@@ -35,6 +35,7 @@
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/beam/modes.hpp"
 #include "vbi/case/error_estimate_runs.hpp"
+#include "vbi/case/rail_error_estimate.hpp"
 #include "vbi/case/load_case.hpp"
 #include "vbi/case/physics_check.hpp"
 #include "vbi/interrupted.hpp"
@@ -624,6 +625,7 @@ RailResult rail(const CaseArg& arg, const std::vector<std::string>& overrides, i
   RailResult out;
   std::optional<vbi::RailSetup> setup;
   vbi::RailCheckRuns runs;
+  std::optional<vbi::RailErrorEstimateOutcome> estimate;
   {
     StopScope stop;  // Ctrl-C reaches the modes and every run
     try {
@@ -634,15 +636,27 @@ RailResult rail(const CaseArg& arg, const std::vector<std::string>& overrides, i
         throw BadInput(c.source + ": " + e.what());
       }
       runs = vbi::run_rail_check(*setup, jobs, stop.flag());
+      bool complete = !runs.interrupted;
+      for (const auto& t : runs.trains) complete = complete && t.failed == 0;
+      if (c.spec.output.error_estimate && complete) {  // as vbi rail --error-estimate
+        estimate = vbi::estimate_rail_errors(c.spec, runs.trains, jobs, stop.flag());
+      }
     } catch (const vbi::Interrupted&) {
       raise_keyboard_interrupt();
     }
     if (stop.interrupted()) raise_keyboard_interrupt();
   }
+  if (estimate && estimate->interrupted) raise_keyboard_interrupt();
+  if (estimate && !estimate->estimate) {  // a refined check failed: vbi.RunError, as a failed run
+    const py::object run_error = py::module_::import("vbi").attr("RunError");
+    PyErr_SetObject(run_error.ptr(), py::str(estimate->message).ptr());
+    throw py::error_already_set();
+  }
+  const vbi::RailErrorEstimate* bars = estimate ? &*estimate->estimate : nullptr;
   const vbi::RailSetup& s = *setup;
   out.envelope_csv = vbi::rail_envelope_csv(s, runs.points);
-  out.summary_json = vbi::rail_summary_json(s, runs.trains, runs.wall_s, runs.interrupted, runs.interaction);
-  out.report_md = vbi::rail_report_md(s, runs.trains, vbi::RailFigures::NoDirectory, runs.interaction);
+  out.summary_json = vbi::rail_summary_json(s, runs.trains, runs.wall_s, runs.interrupted, runs.interaction, bars);
+  out.report_md = vbi::rail_report_md(s, runs.trains, vbi::RailFigures::NoDirectory, runs.interaction, bars);
   if (!s.interaction.empty()) out.interaction_csv = vbi::rail_interaction_csv(s, runs.interaction_points);
   out.columns.emplace_back("speed_m_per_s");
   for (const auto& name : trains) {

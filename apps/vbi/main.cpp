@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
   rail->add_option("-j,--jobs", rail_jobs, "Parallel runs")->check(CLI::Range(1, 1024));
   bool rail_resume = false;
   rail->add_flag("--resume", rail_resume, "Finish an interrupted check in the same directory: runs recorded in DIR/runs are not redone");
+  rail->add_flag("--error-estimate", error_estimate,
+                 "Run the check again on 2N and 4N elements a span: each train's peaks and the governing one get an error "
+                 "bar in summary.json and report.md (the same as --set output.error_estimate=true)");
   rail->footer("Example: vbi rail cases/rail_ss_20m.toml -o results/rail_ss_20m --plot");
   vbi::cli::ScanOptions scan_options;
   auto* scan = app.add_subcommand("scan", "Drive-by scan of a vehicle case: the vehicles' on-deck spectra and peaks");

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <mutex>
 
@@ -22,6 +23,7 @@
 #include "written_files.hpp"
 #include "vbi/case/case_error.hpp"
 #include "vbi/case/load_case.hpp"
+#include "vbi/case/rail_error_estimate.hpp"
 #include "vbi/case/physics_check.hpp"
 #include "vbi/case/rail_check.hpp"
 #include "vbi/output/atomic_file.hpp"
@@ -54,15 +56,11 @@ int trains(bool quiet) {
 int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   const bool plot_after = figure_mode == RailPlot::Always;
   std::optional<RailSetup> setup;
+  std::optional<CaseSpec> as_loaded;  // the error estimate refines the case, not its set-up
   std::string text;
   try {
     text = read_case_text(o.case_path);
     CaseSpec spec = load_case_from_string(text, o.case_path, o.overrides);
-    if (spec.output.error_estimate) {
-      fmt::print(stderr, "error: {}: output.error_estimate: vbi rail does not estimate errors yet (vbi run and vbi "
-                         "sweep do); leave it out for the check\n", o.case_path);
-      return exit_bad_input;
-    }
     if (!spec.rail) {
       fmt::print(stderr, "error: {}: no [rail] table: vbi rail runs the EN 1991-2 check it describes (see docs/rail.md)\n",
                  o.case_path);
@@ -70,6 +68,7 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     }
     // The sanity pass of vbi run (and its --strict) on the bridge the check runs.
     if (report_warnings(o, physics_warnings_before(spec, BeamModel::build(spec.beam)))) return exit_bad_input;
+    if (spec.output.error_estimate) as_loaded = spec;
     setup = setup_rail(std::move(spec), stop_flag());
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -229,11 +228,23 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
   }
   const RailCheckRuns check = run_rail_check(s, jobs, stop_flag(), hooks);
   if (progress) fmt::print(stderr, "\n");
-  const bool interrupted = check.interrupted;
+  // The error bar: the check again on refined meshes, once the check itself is complete.
+  std::optional<RailErrorEstimateOutcome> estimate;
+  bool check_ok = !check.interrupted;
+  for (const auto& x : check.trains) check_ok = check_ok && x.failed == 0;
+  if (as_loaded && check_ok) {
+    estimate = estimate_rail_errors(*as_loaded, check.trains, jobs, stop_flag(), [&](const std::string& label) {
+      if (!o.quiet) fmt::print(stderr, "error estimate: the check on {}\n", label);
+    });
+  }
+  const RailErrorEstimate* bars = estimate && estimate->estimate ? &*estimate->estimate : nullptr;
+  const bool interrupted = check.interrupted || (estimate && estimate->interrupted);
   const auto& points = check.points;
   const auto& results = check.trains;
   const std::size_t n_speeds = s.speeds_m_per_s.size();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The check's own time (the estimate's is its wall_time_s).
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+                      (bars != nullptr ? bars->wall_time_s : 0.0);
   // The report links the figures when they will be drawn: --plot, or matplotlib at hand
   // (drawn below); otherwise it says how to make them.
   const bool figures =
@@ -244,9 +255,9 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     if (!s.interaction.empty()) write_file_atomically(dir / "interaction.csv", rail_interaction_csv(s, check.interaction_points));
     write_file_atomically(dir / "report.md", rail_report_md(s, results,
                                                             figures ? vbi::RailFigures::Linked : vbi::RailFigures::HowToMake,
-                                                            check.interaction));
+                                                            check.interaction, bars));
     // summary.json last: its presence says the check finished writing.
-    write_file_atomically(dir / "summary.json", rail_summary_json(s, results, wall, interrupted, check.interaction));
+    write_file_atomically(dir / "summary.json", rail_summary_json(s, results, wall, interrupted, check.interaction, bars));
     record_written(dir, outputs);  // what --resume may replace
     flush_files({dir / kWrittenFilesName});
   } catch (const std::exception& e) {
@@ -264,10 +275,16 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     }
     const double limit = en1990_deck_acceleration_limit_m_per_s2(s.spec.rail->ballasted);
     if (resume) fmt::print("{} of {} runs reused from {}\n", reused.load(), total, runs_dir.string());
-    fmt::print("{} trains x {} speeds = {} runs in {:.2f} s; peak deck acceleration {:.3f} m/s^2 ({}) vs {:.1f}: {}; "
+    fmt::print("{} trains x {} speeds = {} runs in {:.2f} s; peak deck acceleration {:.3f}{} m/s^2 ({}) vs {:.1f}: {}; "
                "wrote {}\n",
-               trains.size(), n_speeds, total, wall, worst, who, limit,
+               trains.size(), n_speeds, total, wall, worst,
+               bars ? fmt::format(" ± {:.2g}", bars->max_acc.error) : std::string(), who, limit,
                not_ok || interrupted ? "incomplete" : worst <= limit ? "pass" : "FAIL", dir.string());
+    if (bars) {
+      fmt::print("  error estimate: {} elements a span, order {:.3g}{}; {} more runs, {:.2f} s; the verdict {} within it\n",
+                 fmt::join(bars->elements_per_span, ", "), bars->order.order, bars->order.order_observed ? " (observed)" : "",
+                 bars->refined_runs, bars->wall_time_s, std::abs(limit - worst) > bars->max_acc.error ? "holds" : "does not hold");
+    }
     for (std::size_t i = 0; i < s.interaction.size(); ++i) {
       const RailInteractionResult& x = check.interaction[i];
       fmt::print("{} as vehicles x {} speeds: peak deck acceleration {:.3f} m/s^2 (moving forces {:.3f}{}), car body "
@@ -294,6 +311,23 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     }
   }
   if (interrupted) return interrupted_exit_code();
+  if (estimate && !estimate->estimate) {
+    fmt::print(stderr, "error: {}\n", estimate->message);
+    return exit_numerical;
+  }
+  // output.error_tolerance (relative) on the governing peak's estimate, as vbi run's warnings.
+  if (bars && as_loaded->output.error_tolerance) {
+    double worst = 0.0;
+    for (const auto& x : results) worst = std::max(worst, x.max_acc);
+    const double tol = *as_loaded->output.error_tolerance;
+    if (worst > 0.0 && bars->max_acc.error > tol * worst * (1.0 + 4.0 * std::numeric_limits<double>::epsilon())) {
+      const PhysicsWarning w{"output.error_tolerance",
+                             fmt::format("the peak deck acceleration {:.6g} m/s^2 has an estimated error of {:.3g} m/s^2, "
+                                         "{:.3g} %: above the tolerance of {:g} % (refine beam.elements_per_span)",
+                                         worst, bars->max_acc.error, 100.0 * bars->max_acc.error / worst, 100.0 * tol)};
+      if (report_warnings(o, {w})) return exit_bad_input;
+    }
+  }
   if (figures && !plot_after) {
     std::fflush(stdout);  // the check's lines before the plot script's
     if (plot({dir.string(), "", true, o.force}) != 0) {

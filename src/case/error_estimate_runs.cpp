@@ -98,25 +98,17 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
     if (all_if) take(2, [](const ProbeSummary& q) { return q.impact_factor->value; });
     table.push_back(std::move(row));
   }
-  if (refined.size() == 2) {
-    e.observed_order = pooled_observed_order(triples);
-    e.order_observed = e.observed_order.has_value();
-    // No order when nothing moved between the finer meshes (converged at 2N) or at all.
-    e.order = std::clamp(e.observed_order.value_or(max_observed_order), min_observed_order, max_observed_order);
-  } else {
-    e.order = known_mesh_order;
-  }
+  const MeshOrder order = mesh_order(triples, refined.size() + 1);
+  e.observed_order = order.observed;
+  e.order_observed = order.order_observed;
+  e.order = order.order;
   for (std::size_t i = 0; i < base.probes.size(); ++i) {
     ProbeErrorEstimate pe;
     pe.probe = base.probes[i].probe.name;
     for (int which = 0; which < 3; ++which) {
       const auto& x = table[i][static_cast<std::size_t>(which)];
       if (!x) continue;
-      QuantityError q;
-      q.extrapolated = richardson_extrapolate(x->v, e.order);
-      q.mesh_error = std::abs(x->v.front() - q.extrapolated);
-      q.tolerance_error = std::abs(x->v.front() - x->tight);
-      q.error = q.mesh_error + q.tolerance_error;
+      const QuantityError q = quantity_error(x->v, e.order, x->tight);
       if (which == 0) pe.max = q;
       if (which == 1) pe.min = q;
       if (which == 2) pe.impact_factor = q;

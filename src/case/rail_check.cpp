@@ -7,6 +7,7 @@
 // the reduction are the same for every run, so the basis is built once for the whole check.
 
 #include "vbi/case/rail_check.hpp"
+#include "vbi/case/rail_error_estimate.hpp"
 
 #include "rail_interaction.hpp"
 
@@ -369,7 +370,8 @@ Json static_json(const RailSetup& s) {
 }  // namespace
 
 std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainResult>& results, double wall_s,
-                              bool interrupted, const std::vector<RailInteractionResult>& interaction) {
+                              bool interrupted, const std::vector<RailInteractionResult>& interaction,
+                              const RailErrorEstimate* estimate) {
   const RailCheckSpec& r = *s.spec.rail;
   const double limit = en1990_deck_acceleration_limit_m_per_s2(r.ballasted);
   double worst = 0.0;
@@ -413,6 +415,30 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainRes
   j["deck_x_m"] = r.deck_x_m;
   j["static"] = static_json(s);
   j["trains"] = trains_json(s, results);
+  if (estimate != nullptr) {
+    for (std::size_t t = 0; t < results.size() && t < estimate->trains.size(); ++t) {
+      const RailTrainError& e = estimate->trains[t];
+      Json& train = j["trains"][r.trains[t].name];
+      train["error_estimate"] = {{"max_acc_m_per_s2", e.max_acc.error}, {"max_defl_m", e.max_defl.error},
+                                 {"phi_dyn", e.phi_dyn.error}};
+      train["extrapolated"] = {{"max_acc_m_per_s2", e.max_acc.extrapolated}, {"max_defl_m", e.max_defl.extrapolated},
+                               {"phi_dyn", e.phi_dyn.extrapolated}};
+    }
+    Json& e = j["error_estimate"];
+    e["elements_per_span"] = estimate->elements_per_span;
+    e["observed_order"] = estimate->order.observed ? Json(*estimate->order.observed) : Json(nullptr);
+    e["order"] = estimate->order.order;
+    e["order_source"] = estimate->order.order_observed                  ? "observed"
+                        : estimate->elements_per_span.size() == 3 ? "converged"
+                                                                      : "known";
+    e["max_acc_m_per_s2"] = estimate->max_acc.error;
+    e["max_acc_extrapolated_m_per_s2"] = estimate->max_acc.extrapolated;
+    // The verdict stands when the margin to the limit is larger than the peak's error.
+    e["verdict_holds_within_error"] = std::abs(limit - worst) > estimate->max_acc.error;
+    e["covers"] = "the moving-force trains; interaction trains are not rerun";
+    e["refined_runs"] = estimate->refined_runs;
+    e["wall_time_s"] = estimate->wall_time_s;
+  }
   j["runs"] = s.speeds_m_per_s.size() * results.size();
   if (!s.interaction.empty()) {  // the real trains as vehicles (docs/rail.md, "The interaction model")
     j["interaction"] = detail::rail_interaction_json(s, interaction);
@@ -460,7 +486,7 @@ std::string moment_section(const RailSetup& s, const std::vector<RailTrainResult
 }  // namespace
 
 std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult>& results, RailFigures figures,
-                           const std::vector<RailInteractionResult>& interaction) {
+                           const std::vector<RailInteractionResult>& interaction, const RailErrorEstimate* estimate) {
   const RailCheckSpec& r = *s.spec.rail;
   const double limit = en1990_deck_acceleration_limit_m_per_s2(r.ballasted);
   const double L = s.determinant_length_m;
@@ -478,6 +504,14 @@ std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult
                    "for {} track (EN 1990 A2.4.4.2.1): **{}**, utilisation {:.0f} %.\n\n",
                    worst, r.trains[worst_t].name, results[worst_t].speed_at_max_acc * 3.6, limit,
                    r.ballasted ? "ballasted" : "direct-fastening", worst <= limit ? "passes" : "fails", 100 * worst / limit);
+  if (estimate != nullptr) {
+    const QuantityError& e = estimate->max_acc;
+    m += fmt::format("Its estimated discretisation error (the check again on {} elements a span, order {:.3g}{}) is "
+                     "±{:.2g} m/s² (extrapolated peak {:.4f} m/s²): the verdict {} within it.\n\n",
+                     fmt::join(std::vector<int>(estimate->elements_per_span.begin() + 1, estimate->elements_per_span.end()), " and "),
+                     estimate->order.order, estimate->order.order_observed ? ", observed" : "", e.error, e.extrapolated,
+                     std::abs(limit - worst) > e.error ? "holds" : "does not hold");
+  }
   m += "## Bridge and method\n\n";
   m += "| quantity | value |\n|---|---|\n";
   m += fmt::format("| spans | {} |\n", [&] {

@@ -1,5 +1,6 @@
 #include "vbi/simulate/error_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,24 @@ double richardson_extrapolate(std::span<const double> v, double order) {
   if (!(order > 0.0)) throw std::invalid_argument("richardson_extrapolate: the order must be > 0");
   const double finest = v[v.size() - 1], next = v[v.size() - 2];
   return finest + (finest - next) / (std::exp2(order) - 1.0);
+}
+
+MeshOrder mesh_order(std::span<const MeshTriple> triples, std::size_t meshes) {
+  MeshOrder m;
+  if (meshes < 3) return m;
+  m.observed = pooled_observed_order(triples);
+  m.order_observed = m.observed.has_value();
+  m.order = std::clamp(m.observed.value_or(max_observed_order), min_observed_order, max_observed_order);
+  return m;
+}
+
+QuantityError quantity_error(std::span<const double> v, double order, double tight_value) {
+  QuantityError q;
+  q.extrapolated = richardson_extrapolate(v, order);
+  q.mesh_error = std::abs(v.front() - q.extrapolated);
+  q.tolerance_error = std::abs(v.front() - tight_value);
+  q.error = q.mesh_error + q.tolerance_error;
+  return q;
 }
 
 }  // namespace vbi

@@ -83,5 +83,30 @@ TEST(ErrorEstimateCli, SweepColumnsCarryTheSameEstimateAsARunOfThatPoint) {
   EXPECT_NEAR(columns.at("midspan_impact_factor_extrapolated")[1], extrapolated, 1e-11 * extrapolated);
 }
 
+// vbi rail --error-estimate: each train's peaks with their bars, the governing peak's on the
+// printed line and in report.md; without the flag none of it.
+TEST(ErrorEstimateCli, RailCheckCarriesEachTrainsErrorBarAndTheVerdictsRobustness) {
+  const fs::path dir = fresh("vbi_error_", "rail"), plain = fresh("vbi_error_", "rail_plain");
+  const std::string c = case_path("rail_ss_20m.toml") + " --set 'rail.trains=[\"HSLM-A1\", \"HSLM-A3\"]' --no-plot";
+  const auto r = run_vbi("rail " + c + " --error-estimate -o " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("m/s^2 (HSLM-A3)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" ± "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("error estimate: 10, 20, 40 elements a span"), std::string::npos) << r.output;
+  const Json s = read_json(dir / "summary.json");
+  EXPECT_EQ(s["error_estimate"]["elements_per_span"], Json::array({10, 20, 40}));
+  EXPECT_GT(number_at(s, "/error_estimate/max_acc_m_per_s2"), 0.0);
+  EXPECT_GT(number_at(s, "/trains/HSLM-A1/error_estimate/phi_dyn"), 0.0);
+  // The verdict's robustness is the margin against the error, both from the summary.
+  EXPECT_EQ(s["error_estimate"]["verdict_holds_within_error"].get<bool>(),
+            std::abs(number_at(s, "/margin_m_per_s2")) > number_at(s, "/error_estimate/max_acc_m_per_s2"));
+  EXPECT_NE(read(dir / "report.md").find("estimated discretisation error"), std::string::npos);
+  const auto p = run_vbi("rail " + c + " -q -o " + plain.string());
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const Json q = read_json(plain / "summary.json");
+  EXPECT_FALSE(q.contains("error_estimate"));
+  EXPECT_EQ(q["max_acc_m_per_s2"], s["max_acc_m_per_s2"]);  // the check itself is the same
+}
+
 }  // namespace
 }  // namespace vbi::testing::cli

@@ -361,6 +361,18 @@ def test_error_estimate_from_python_equals_the_cli_summary(tmp_path):
     assert all(p["probes"]["midspan"]["error_estimate"]["impact_factor"] > 0 for p in points)
 
 
+def test_rail_error_estimate_from_python_equals_the_cli_summary(tmp_path):
+    # vbi.rail with [output] error_estimate: the bars of vbi rail --error-estimate.
+    case = str(REPO / "cases" / "rail_ss_20m.toml")
+    sets = ['rail.trains=["HSLM-A1"]']
+    result = vbi.rail(case, sets + ["output.error_estimate=true"])
+    r = cli("rail", case, "--set", sets[0], "--error-estimate", "--no-plot", "-q", "-o", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert result.summary["trains"]["HSLM-A1"]["error_estimate"] == on_disk["trains"]["HSLM-A1"]["error_estimate"]
+    assert result.summary["error_estimate"]["elements_per_span"] == [10, 20, 40]
+
+
 def test_scan_of_a_moving_load_is_bad_input():
     with pytest.raises(vbi.CaseError, match=r"vbi.scan needs \[\[vehicles\]\]"):
         vbi.scan(TABLE1)

@@ -207,14 +207,18 @@ struct RailCheckRuns {
 /// deck acceleration (cut-off), deflection, car-body acceleration and its car, and the moving
 /// axle forces' acceleration and deflection without and with Δζ.
 [[nodiscard]] std::string rail_interaction_csv(const RailSetup& s, const std::vector<std::vector<RailInteractionPoint>>& points);
-/// summary.json: verdict, margin, the static side, per train; "interaction" per real train.
+struct RailErrorEstimate;  // rail_error_estimate.hpp
+/// summary.json: verdict, margin, the static side, per train; "interaction" per real train; with
+/// an estimate, each train's error bars and the governing peak's ("error_estimate").
 [[nodiscard]] std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainResult>& results,
                                             double wall_s, bool interrupted,
-                                            const std::vector<RailInteractionResult>& interaction = {});
+                                            const std::vector<RailInteractionResult>& interaction = {},
+                                            const RailErrorEstimate* estimate = nullptr);
 /// Whether report.md links the figures vbi plot draws, says how to make them (matplotlib
 /// missing, --no-plot), or, for a report without a directory (vbi.rail), which command draws them.
 enum class RailFigures { Linked, HowToMake, NoDirectory };
 [[nodiscard]] std::string rail_report_md(const RailSetup& s, const std::vector<RailTrainResult>& results,
-                                         RailFigures figures, const std::vector<RailInteractionResult>& interaction = {});
+                                         RailFigures figures, const std::vector<RailInteractionResult>& interaction = {},
+                                         const RailErrorEstimate* estimate = nullptr);
 
 }  // namespace vbi

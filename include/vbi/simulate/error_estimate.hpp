@@ -11,6 +11,7 @@
 // Tolerance part (step-integrated methods): |v(rtol) − v(rtol / 10)| on the case's mesh.
 // The estimate is their sum.
 
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
@@ -67,5 +68,19 @@ struct MeshTriple {
 /// v∞ of values coarse to fine (two or three, meshes refined by 2) at order p > 0; throws
 /// std::invalid_argument otherwise.
 [[nodiscard]] double richardson_extrapolate(std::span<const double> coarse_to_fine, double order);
+
+/// The order an estimate on `meshes` meshes uses: with three, the pooled observed order of the
+/// triples clamped to [min_observed_order, max_observed_order] (max_observed_order when there is
+/// none: the finer meshes agree); with two, known_mesh_order.
+struct MeshOrder {
+  std::optional<double> observed;
+  double order = known_mesh_order;
+  bool order_observed = false;  ///< the order is the observed one (not the known, not the clamp for "none")
+};
+[[nodiscard]] MeshOrder mesh_order(std::span<const MeshTriple> triples, std::size_t meshes);
+
+/// One quantity's error: the values coarse to fine at `order`, and the base mesh's value at the
+/// tight tolerance (the base value itself when there is no tight run).
+[[nodiscard]] QuantityError quantity_error(std::span<const double> coarse_to_fine, double order, double tight_value);
 
 }  // namespace vbi
