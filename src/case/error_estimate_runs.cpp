@@ -11,6 +11,7 @@
 
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/case/case_error.hpp"
+#include "vbi/interrupted.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
 
 namespace vbi {
@@ -134,6 +135,9 @@ ErrorEstimateOutcome run_error_estimate(const CaseSpec& spec, const RunSummary& 
     RunSummary r;
     try {
       r = run(c);
+    } catch (const Interrupted& e) {  // stopped while its modes were computed
+      r.status = RunStatus::Interrupted;
+      r.message = e.what();
     } catch (const std::exception& e) {  // a refined case its plan refuses (a limit), or a beam it cannot build
       r.status = RunStatus::Failed;
       r.message = e.what();

@@ -58,6 +58,31 @@ TEST(RichardsonExtrapolation, NoOrderWhenTheFinerMeshesAgreeOrNothingMoved) {
   EXPECT_LT(*pooled_observed_order(diverging), 0.0);
 }
 
+// The order rule at its edges: an observed order inside [1, 8] is used as it is (1 and 8
+// included), outside it is clamped; none (the finer meshes agree) takes 8 and says so; two
+// meshes take the element's known order.
+TEST(RichardsonExtrapolation, MeshOrderClampsTheObservedOrderToOneAndEightAndFallsBackToTheKnownOne) {
+  auto triple_of_order = [](double p) {  // |v₂ − v₁| / |v₃ − v₂| = 2ᵖ exactly (powers of two)
+    return std::array<MeshTriple, 1>{MeshTriple{0.0, 1.0, 1.0 + std::exp2(-p), 1.0}};
+  };
+  for (const double p : {1.0, 3.0, 8.0}) {
+    const MeshOrder m = mesh_order(triple_of_order(p), 3);
+    EXPECT_DOUBLE_EQ(m.order, p);
+    EXPECT_TRUE(m.order_observed);
+  }
+  EXPECT_DOUBLE_EQ(mesh_order(triple_of_order(0.5), 3).order, min_observed_order);
+  EXPECT_DOUBLE_EQ(mesh_order(triple_of_order(9.0), 3).order, max_observed_order);
+  EXPECT_TRUE(mesh_order(triple_of_order(9.0), 3).order_observed);  // observed, then clamped
+  const std::array<MeshTriple, 1> agree{MeshTriple{1.01, 1.0, 1.0, 1.0}};
+  const MeshOrder none = mesh_order(agree, 3);
+  EXPECT_FALSE(none.observed);
+  EXPECT_FALSE(none.order_observed);
+  EXPECT_DOUBLE_EQ(none.order, max_observed_order);
+  const MeshOrder two = mesh_order({}, 2);
+  EXPECT_DOUBLE_EQ(two.order, known_mesh_order);
+  EXPECT_FALSE(two.order_observed);
+}
+
 TEST(RichardsonExtrapolation, RefusesTooFewValuesAndANonPositiveOrder) {
   const std::array<double, 1> one{1.0};
   EXPECT_THROW((void)richardson_extrapolate(one, 2.0), std::invalid_argument);
