@@ -130,18 +130,9 @@ PreparedRun prepare(const Case& c, const std::shared_ptr<const vbi::BeamModel>& 
 
 PreparedRun prepare(const Case& c) { return prepare(c, build_beam(c)); }
 
-// [output] error_estimate: the refined runs (vbi/case/error_estimate_runs.hpp), as vbi run does;
-// when one of them does not finish, the summary says failed with its message.
+// [output] error_estimate: the refined runs, as vbi run does (vbi/case/error_estimate_runs.hpp).
 void add_error_estimate(const vbi::CaseSpec& spec, vbi::RunSummary& s, const std::atomic<bool>* stop) {
-  if (!spec.output.error_estimate || s.status != vbi::RunStatus::Ok) return;
-  const vbi::ErrorEstimateOutcome e =
-      vbi::run_error_estimate(spec, s, [stop](const vbi::CaseSpec& c) { return vbi::run_case(c, stop); });
-  if (e.estimate) {
-    s.error_estimate = e.estimate;
-    return;
-  }
-  s.status = e.status == vbi::RunStatus::Ok ? vbi::RunStatus::Failed : e.status;
-  s.message = e.message;
+  vbi::attach_error_estimate(spec, s, [stop](const vbi::CaseSpec& c) { return vbi::run_case(c, stop); });
 }
 
 // The summary's warnings: the sanity pass before the run, then over its results.

@@ -216,10 +216,7 @@ const ProbeErrorEstimate* estimate_of(const RunSummary& s, const std::string& pr
 
 void print_error_estimate(const ErrorEstimate& e) {
   fmt::print("  error estimate: {} elements a span, order {:.3g} ({}){}; {} more runs, {:.3f} s\n",
-             fmt::join(e.elements_per_span, ", "), e.order,
-             e.order_observed                      ? "observed"
-             : e.elements_per_span.size() == 3 ? "the finer meshes agree"
-                                                 : "the element's, assumed",
+             fmt::join(e.elements_per_span, ", "), e.order.order, order_source(e.order, e.elements_per_span.size()),
              e.rtol.size() == 2 ? fmt::format(", rtol {:g} against {:g}", e.rtol[0], e.rtol[1]) : "", e.refined_runs,
              e.wall_time_s);
 }
@@ -341,22 +338,14 @@ int run(const CommonOptions& o) {
     if (h5) h5->finish(history_attributes(h5->columns(), summary, loaded->spec.info));
     if (animation) animation->finish();
     // The error bar: the refined runs, after the case's own (its history is complete).
-    std::optional<ErrorEstimateOutcome> estimate;
-    if (loaded->spec.output.error_estimate && summary.status == RunStatus::Ok) {
-      const CaseRunner runner = [&](const CaseSpec& c) {
-        const auto beam = c.beam == loaded->spec.beam ? loaded->beam : std::make_shared<const BeamModel>(BeamModel::build(c.beam));
-        const PollingScope polling;
-        return prepare_run(c, beam).run(nullptr, stop_flag(), RunProgress{});
-      };
-      estimate = run_error_estimate(loaded->spec, summary, runner, [&](const std::string& label) {
-        if (!o.quiet) fmt::print(stderr, "error estimate: running {}\n", label);
-      });
-      summary.error_estimate = estimate->estimate;
-      if (!estimate->estimate) {  // the run asked for did not finish: its summary says so
-        summary.status = estimate->status == RunStatus::Ok ? RunStatus::Failed : estimate->status;
-        summary.message = estimate->message;
-      }
-    }
+    const CaseRunner runner = [&](const CaseSpec& c) {
+      const auto beam = c.beam == loaded->spec.beam ? loaded->beam : std::make_shared<const BeamModel>(BeamModel::build(c.beam));
+      const PollingScope polling;
+      return prepare_run(c, beam).run(nullptr, stop_flag(), RunProgress{});
+    };
+    attach_error_estimate(loaded->spec, summary, runner, [&](const std::string& label) {
+      if (!o.quiet) fmt::print(stderr, "error estimate: running {}\n", label);
+    });
     const std::vector<PhysicsWarning> after = physics_warnings_after(loaded->spec, summary);
     for (const auto* list : {&before, &after}) {
       for (const PhysicsWarning& w : *list) summary.warnings.push_back(w.text());

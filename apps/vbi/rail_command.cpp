@@ -9,7 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <filesystem>
 #include <mutex>
 
@@ -320,7 +319,7 @@ int rail(const CommonOptions& o, int jobs, bool resume, RailPlot figure_mode) {
     double worst = 0.0;
     for (const auto& x : results) worst = std::max(worst, x.max_acc);
     const double tol = *as_loaded->output.error_tolerance;
-    if (worst > 0.0 && bars->max_acc.error > tol * worst * (1.0 + 4.0 * std::numeric_limits<double>::epsilon())) {
+    if (exceeds_tolerance(bars->max_acc.error, worst, tol)) {
       const PhysicsWarning w{"output.error_tolerance",
                              fmt::format("the peak deck acceleration {:.6g} m/s^2 has an estimated error of {:.3g} m/s^2, "
                                          "{:.3g} %: above the tolerance of {:g} % (refine beam.elements_per_span)",

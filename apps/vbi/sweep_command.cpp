@@ -281,11 +281,10 @@ int sweep(const CommonOptions& o, const SweepOptions& sw) {
       return {to_string(scan.run.status), scan.run.message, std::move(scalars)};
     }
     RunSummary s = run_one(spec);
-    if (spec.output.error_estimate && s.status == RunStatus::Ok) {
-      const ErrorEstimateOutcome e = run_error_estimate(spec, s, run_one);
-      if (!e.estimate) return {to_string(e.status == RunStatus::Ok ? RunStatus::Failed : e.status), e.message, {}};
-      s.error_estimate = e.estimate;
-    }
+    const bool ran = s.status == RunStatus::Ok;
+    attach_error_estimate(spec, s, run_one);
+    // A point whose estimate did not finish has no scalars (as a run that failed).
+    if (ran && s.status != RunStatus::Ok) return {to_string(s.status), s.message, {}};
     return SweepOutcome{to_string(s.status), s.message, summary_scalars(s)};
   };
   auto worker = [&] {

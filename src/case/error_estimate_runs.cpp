@@ -1,7 +1,6 @@
 #include "vbi/case/error_estimate_runs.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -71,51 +70,39 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
   ErrorEstimate e;
   e.elements_per_span = plan.elements_per_span;
   e.refined_runs = static_cast<int>(refined.size()) + (tight ? 1 : 0);
-  // Per probe: (base, 2N, 4N) of max, min and IF, and their scales.
-  struct Values {
+  // Every quantity's values coarse to fine and at the tight tolerance, and where its error goes
+  // once the order (from all of them) is known.
+  struct Pending {
     std::vector<double> v;
-    double scale = 1.0;
     double tight = 0.0;
+    QuantityError* into = nullptr;
   };
-  std::vector<std::array<std::optional<Values>, 3>> table;
+  std::vector<Pending> pending;
   std::vector<MeshTriple> triples;
+  e.probes.reserve(base.probes.size());  // `into` points into them
   for (const ProbeSummary& p : base.probes) {
-    std::array<std::optional<Values>, 3> row;
-    const double am = abs_max_of(p);
-    auto take = [&](int which, auto value_of) {
-      Values x;
-      x.v.push_back(value_of(p));
+    ProbeErrorEstimate& pe = e.probes.emplace_back();
+    pe.probe = p.probe.name;
+    auto take = [&](QuantityError& into, double scale, auto value_of) {
+      Pending x{{value_of(p)}, 0.0, &into};
       for (const RunSummary& r : refined) x.v.push_back(value_of(probe_named(r, p.probe.name, "refined")));
-      x.scale = which == 2 ? std::abs(x.v.front()) : am;
       x.tight = tight ? value_of(probe_named(*tight, p.probe.name, "tight")) : x.v.front();
-      if (x.v.size() == 3) triples.push_back({x.v[0], x.v[1], x.v[2], x.scale});
-      row[static_cast<std::size_t>(which)] = std::move(x);
+      if (x.v.size() == 3) triples.push_back({x.v[0], x.v[1], x.v[2], scale});
+      pending.push_back(std::move(x));
     };
-    take(0, [](const ProbeSummary& q) { return q.max.value; });
-    take(1, [](const ProbeSummary& q) { return q.min.value; });
+    const double am = abs_max_of(p);
+    take(pe.max, am, [](const ProbeSummary& q) { return q.max.value; });
+    take(pe.min, am, [](const ProbeSummary& q) { return q.min.value; });
     const bool all_if = p.impact_factor && std::all_of(refined.begin(), refined.end(), [&](const RunSummary& r) {
                           return probe_named(r, p.probe.name, "refined").impact_factor.has_value();
                         }) && (!tight || probe_named(*tight, p.probe.name, "tight").impact_factor.has_value());
-    if (all_if) take(2, [](const ProbeSummary& q) { return q.impact_factor->value; });
-    table.push_back(std::move(row));
-  }
-  const MeshOrder order = mesh_order(triples, refined.size() + 1);
-  e.observed_order = order.observed;
-  e.order_observed = order.order_observed;
-  e.order = order.order;
-  for (std::size_t i = 0; i < base.probes.size(); ++i) {
-    ProbeErrorEstimate pe;
-    pe.probe = base.probes[i].probe.name;
-    for (int which = 0; which < 3; ++which) {
-      const auto& x = table[i][static_cast<std::size_t>(which)];
-      if (!x) continue;
-      const QuantityError q = quantity_error(x->v, e.order, x->tight);
-      if (which == 0) pe.max = q;
-      if (which == 1) pe.min = q;
-      if (which == 2) pe.impact_factor = q;
+    if (all_if) {
+      take(pe.impact_factor.emplace(), std::abs(p.impact_factor->value),
+           [](const ProbeSummary& q) { return q.impact_factor->value; });
     }
-    e.probes.push_back(std::move(pe));
   }
+  e.order = mesh_order(triples, refined.size() + 1);
+  for (const Pending& x : pending) *x.into = quantity_error(x.v, e.order.order, x.tight);
   return e;
 }
 
@@ -165,6 +152,18 @@ ErrorEstimateOutcome run_error_estimate(const CaseSpec& spec, const RunSummary& 
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.estimate = std::move(e);
   return out;
+}
+
+void attach_error_estimate(const CaseSpec& spec, RunSummary& summary, const CaseRunner& run,
+                           const std::function<void(const std::string&)>& on_run) {
+  if (!spec.output.error_estimate || summary.status != RunStatus::Ok) return;
+  ErrorEstimateOutcome e = run_error_estimate(spec, summary, run, on_run);
+  if (e.estimate) {
+    summary.error_estimate = std::move(e.estimate);
+    return;
+  }
+  summary.status = e.status == RunStatus::Ok ? RunStatus::Failed : e.status;
+  summary.message = std::move(e.message);
 }
 
 }  // namespace vbi

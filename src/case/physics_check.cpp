@@ -157,8 +157,7 @@ std::vector<PhysicsWarning> physics_warnings_after(const CaseSpec& spec, const R
     }
   }
   // The error bar against output.error_tolerance (relative: of |IF| for the impact factor, of the
-  // probe's largest |value| for its extremes). An estimate equal to the tolerance passes, and so
-  // does one within rounding of it (4 ulp): tol × value is how the user reads the bound.
+  // probe's largest |value| for its extremes); exceeds_tolerance says where the edge is.
   if (spec.output.error_tolerance && summary.error_estimate) {
     const double tol = *spec.output.error_tolerance;
     for (const ProbeErrorEstimate& e : summary.error_estimate->probes) {
@@ -167,8 +166,7 @@ std::vector<PhysicsWarning> physics_warnings_after(const CaseSpec& spec, const R
       if (p == summary.probes.end()) continue;
       const double scale = std::max(std::abs(p->max.value), std::abs(p->min.value));
       auto check = [&](const char* what, double value, double error, double of) {
-        constexpr double rounding = 4.0 * std::numeric_limits<double>::epsilon();
-        if (!(of > 0.0) || !(error > tol * of * (1.0 + rounding))) return;
+        if (!exceeds_tolerance(error, of, tol)) return;
         out.push_back({"output.error_tolerance",
                        fmt::format("probe {}: {} {:.6g} has an estimated error of {:.3g}, {:.3g} % of {:.6g}: above "
                                    "the tolerance of {:g} % (refine beam.elements_per_span or tighten integrator.rtol)",

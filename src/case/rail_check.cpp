@@ -428,9 +428,7 @@ std::string rail_summary_json(const RailSetup& s, const std::vector<RailTrainRes
     e["elements_per_span"] = estimate->elements_per_span;
     e["observed_order"] = estimate->order.observed ? Json(*estimate->order.observed) : Json(nullptr);
     e["order"] = estimate->order.order;
-    e["order_source"] = estimate->order.order_observed                  ? "observed"
-                        : estimate->elements_per_span.size() == 3 ? "converged"
-                                                                      : "known";
+    e["order_source"] = order_source(estimate->order, estimate->elements_per_span.size());
     e["max_acc_m_per_s2"] = estimate->max_acc.error;
     e["max_acc_extrapolated_m_per_s2"] = estimate->max_acc.extrapolated;
     // The verdict stands when the margin to the limit is larger than the peak's error.

@@ -1,6 +1,7 @@
 #include "vbi/case/rail_error_estimate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -56,35 +57,25 @@ RailErrorEstimateOutcome estimate_rail_errors(const CaseSpec& spec, const std::v
       return out;
     }
   }
-  // Per train: (peak acceleration, peak deflection, φ'dyn) on every mesh; φ'dyn's scale is the
-  // dynamic ratio 1 + φ'dyn it comes from.
-  using Get = double (*)(const RailTrainResult&);
-  const Get quantities[3] = {[](const RailTrainResult& r) { return r.max_acc; },
-                             [](const RailTrainResult& r) { return r.max_defl; },
-                             [](const RailTrainResult& r) { return r.phi_dyn; }};
-  auto values = [&](std::size_t t, Get get) {
-    std::vector<double> v;
-    for (const auto& level : levels) v.push_back(get(level.at(t)));
-    return v;
-  };
+  // Per train: (peak acceleration, peak deflection, φ'dyn) on every mesh, coarse to fine; φ'dyn's
+  // scale is the dynamic ratio 1 + φ'dyn it comes from.
+  std::vector<std::array<std::vector<double>, 3>> values(base.size());
   std::vector<MeshTriple> triples;
-  if (levels.size() == 3) {
-    for (std::size_t t = 0; t < base.size(); ++t) {
-      for (int q = 0; q < 3; ++q) {
-        const std::vector<double> v = values(t, quantities[q]);
-        triples.push_back({v[0], v[1], v[2], q == 2 ? 1.0 + std::abs(v[0]) : std::abs(v[0])});
-      }
+  for (std::size_t t = 0; t < base.size(); ++t) {
+    for (const auto& level : levels) {
+      values[t][0].push_back(level.at(t).max_acc);
+      values[t][1].push_back(level.at(t).max_defl);
+      values[t][2].push_back(level.at(t).phi_dyn);
+    }
+    for (int q = 0; q < 3 && levels.size() == 3; ++q) {
+      const std::vector<double>& v = values[t][static_cast<std::size_t>(q)];
+      triples.push_back({v[0], v[1], v[2], q == 2 ? 1.0 + std::abs(v[0]) : std::abs(v[0])});
     }
   }
   e.order = mesh_order(triples, levels.size());
-  for (std::size_t t = 0; t < base.size(); ++t) {
-    RailTrainError te;
-    QuantityError* parts[3] = {&te.max_acc, &te.max_defl, &te.phi_dyn};
-    for (int q = 0; q < 3; ++q) {
-      const std::vector<double> v = values(t, quantities[q]);
-      *parts[q] = quantity_error(v, e.order.order, v.front());
-    }
-    e.trains.push_back(te);
+  for (const auto& v : values) {
+    auto error_of = [&](std::size_t q) { return quantity_error(v[q], e.order.order, v[q].front()); };
+    e.trains.push_back({error_of(0), error_of(1), error_of(2)});
   }
   std::vector<double> governing;
   for (const auto& level : levels) {

@@ -104,9 +104,9 @@ void add_error_estimate(const ProbeErrorEstimate& e, Json& j) {
 Json error_estimate_json(const ErrorEstimate& e) {
   Json j;
   j["elements_per_span"] = e.elements_per_span;
-  j["observed_order"] = e.observed_order ? Json(*e.observed_order) : Json(nullptr);
-  j["order"] = e.order;
-  j["order_source"] = e.order_observed ? "observed" : (e.elements_per_span.size() == 3 ? "converged" : "known");
+  j["observed_order"] = e.order.observed ? Json(*e.order.observed) : Json(nullptr);
+  j["order"] = e.order.order;
+  j["order_source"] = order_source(e.order, e.elements_per_span.size());
   j["rtol"] = e.rtol;
   j["refined_runs"] = e.refined_runs;
   j["wall_time_s"] = e.wall_time_s;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace vbi {
@@ -31,6 +32,17 @@ MeshOrder mesh_order(std::span<const MeshTriple> triples, std::size_t meshes) {
   m.order_observed = m.observed.has_value();
   m.order = std::clamp(m.observed.value_or(max_observed_order), min_observed_order, max_observed_order);
   return m;
+}
+
+const char* order_source(const MeshOrder& order, std::size_t meshes) {
+  if (order.order_observed) return "observed";
+  return meshes == 3 ? "converged" : "known";
+}
+
+bool exceeds_tolerance(double error, double value, double tolerance) {
+  constexpr double rounding = 4.0 * std::numeric_limits<double>::epsilon();
+  const double of = std::abs(value);
+  return of > 0.0 && error > tolerance * of * (1.0 + rounding);
 }
 
 QuantityError quantity_error(std::span<const double> v, double order, double tight_value) {

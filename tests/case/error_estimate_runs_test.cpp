@@ -67,7 +67,7 @@ TEST(ErrorEstimate, MovingLoadImpactFactorErrorIsWithinAFactorThreeOfTheTrueErro
       const double e = estimate(r, "midspan").impact_factor->error;
       const double ratio = truth / e;
       std::printf("[ measured ] %d elements, alpha %.2f: IF error %.3e, estimate %.3e (ratio %.2f), order %.2f\n", elements,
-                  alpha, truth, e, ratio, r.error_estimate->order);
+                  alpha, truth, e, ratio, r.error_estimate->order.order);
       ++total;
       if (ratio >= 1.0 / 3.0 && ratio <= 3.0) ++within;
       worst_ratio = std::max({worst_ratio, ratio, 1.0 / ratio});

@@ -50,4 +50,10 @@ struct ErrorEstimateOutcome {
 [[nodiscard]] ErrorEstimateOutcome run_error_estimate(const CaseSpec& spec, const RunSummary& base, const CaseRunner& run,
                                                       const std::function<void(const std::string&)>& on_run = {});
 
+/// What vbi run, vbi sweep and Python do with output.error_estimate: nothing unless the key is
+/// set and `summary` is Ok; then the estimate goes into summary.error_estimate, or, when a
+/// refined run did not finish, the summary becomes failed (interrupted) with that run's message.
+void attach_error_estimate(const CaseSpec& spec, RunSummary& summary, const CaseRunner& run,
+                           const std::function<void(const std::string&)>& on_run = {});
+
 }  // namespace vbi

@@ -19,6 +19,17 @@
 
 namespace vbi {
 
+/// The order a two-mesh estimate assumes: the Hermite beam element's. Its deflections and
+/// frequencies converge as h⁴, its curvatures as h²; 2 is the cautious choice (with it the
+/// estimate is at most 25 % larger than with 4); the orders observed on the Table 1 moving load
+/// range from 1 to 6.8 (docs/validation.md, "Error estimates").
+inline constexpr double known_mesh_order = 2.0;
+/// Observed orders are clamped to [1, 8]: below 1 the meshes are not converging (the
+/// extrapolation then moves a full difference beyond the finest), above 8 the two finer values
+/// agree to rounding or to their tolerance and the finest is taken as converged.
+inline constexpr double min_observed_order = 1.0;
+inline constexpr double max_observed_order = 8.0;
+
 /// One quantity's estimate: absolute, in the quantity's unit.
 struct QuantityError {
   double error = 0.0;            ///< mesh + tolerance
@@ -33,28 +44,22 @@ struct ProbeErrorEstimate {
   std::optional<QuantityError> impact_factor;
 };
 
+/// The order of an estimate's extrapolation (mesh_order below).
+struct MeshOrder {
+  std::optional<double> observed;
+  double order = known_mesh_order;
+  bool order_observed = false;  ///< the order is the observed one (not the known, not the clamp for "none")
+};
+
 struct ErrorEstimate {
   std::vector<int> elements_per_span;  ///< N, 2N (, 4N)
-  /// From three meshes: the order pooled over every probe quantity (below); absent with two.
-  std::optional<double> observed_order;
-  double order = 0.0;          ///< the order the extrapolation used
-  bool order_observed = false;  ///< observed (clamped to the range below) or the element's known one
+  /// With three meshes the order pooled over every probe quantity, else the element's known one.
+  MeshOrder order;
   std::vector<double> rtol;    ///< the case's, and the tight run's (step-integrated methods only)
   std::vector<ProbeErrorEstimate> probes;  ///< in the run's probe order
   int refined_runs = 0;
   double wall_time_s = 0.0;  ///< of the refined runs together
 };
-
-/// The order a two-mesh estimate assumes: the Hermite beam element's. Its deflections and
-/// frequencies converge as h⁴, its curvatures as h²; 2 is the cautious choice (with it the
-/// estimate is at most 25 % larger than with 4), and the observed orders of the moving-load
-/// impact factors lie between 2.3 and 3.8 (docs/validation.md).
-inline constexpr double known_mesh_order = 2.0;
-/// Observed orders are clamped to [1, 8]: below 1 the meshes are not converging (the
-/// extrapolation then moves a full difference beyond the finest), above 8 the two finer values
-/// agree to rounding or to their tolerance and the finest is taken as converged.
-inline constexpr double min_observed_order = 1.0;
-inline constexpr double max_observed_order = 8.0;
 
 /// The observed order of values coarse to fine on meshes refined by 2, pooled: log₂ of
 /// Σ |v₂ − v₁| / s over Σ |v₃ − v₂| / s for every quantity (triples, each with its scale s > 0).
@@ -72,12 +77,14 @@ struct MeshTriple {
 /// The order an estimate on `meshes` meshes uses: with three, the pooled observed order of the
 /// triples clamped to [min_observed_order, max_observed_order] (max_observed_order when there is
 /// none: the finer meshes agree); with two, known_mesh_order.
-struct MeshOrder {
-  std::optional<double> observed;
-  double order = known_mesh_order;
-  bool order_observed = false;  ///< the order is the observed one (not the known, not the clamp for "none")
-};
 [[nodiscard]] MeshOrder mesh_order(std::span<const MeshTriple> triples, std::size_t meshes);
+/// summary.json's order_source: "observed", "converged" (three meshes, the finer two agree) or
+/// "known" (two meshes: known_mesh_order).
+[[nodiscard]] const char* order_source(const MeshOrder& order, std::size_t meshes);
+
+/// An estimate above a relative tolerance: error > tol × |value|, an estimate equal to the
+/// tolerance (or within 4 ulp of it: tol × value is how the user reads the bound) passes.
+[[nodiscard]] bool exceeds_tolerance(double error, double value, double tolerance);
 
 /// One quantity's error: the values coarse to fine at `order`, and the base mesh's value at the
 /// tight tolerance (the base value itself when there is no tight run).
