@@ -21,6 +21,11 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
   if(VBI_TESTS_UNOPTIMISED)
     # (Eigen's allocator then comes from libvbi's interface: src/CMakeLists.txt)
     target_compile_options(vbi_${room}_tests PRIVATE -O0 -fno-sanitize=all)
+  elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    # The tests' own code is set-up and comparison around the library, which keeps the build's
+    # optimisation: at -O1 a test TU compiles in about half its -O2 time (tests are half of the
+    # build's compile time), and its floating point is the same (no contraction, no fast math).
+    target_compile_options(vbi_${room}_tests PRIVATE -O1)
   endif()
   if(room STREQUAL "output")  # reads history.h5 back with the HDF5 C library
     target_link_libraries(vbi_${room}_tests PRIVATE hdf5::hdf5 hdf5::hdf5_hl)

@@ -68,22 +68,25 @@ TEST(ShippedAlpha, ThreeSpanBrakingStopsAtTheTimeOfTightBdf) {
   }
 }
 
-// cases/bridge_3span_rough.toml (ISO class C; α at rtol = atol = 1e-3) against the same file at
-// BDF rtol = atol = 1e-6 (its method until now), seeds 1-10, the free vibration after the exit
-// cut to 0.05 s to keep it cheap (both runs alike). One crossing is a chaotic sample, not a
+// cases/bridge_3span_rough.toml (ISO class C; α at rtol = atol = 1e-3 on the modal beam cut at
+// the wheel hop, 166 Hz: 12 modes and the static correction) against the full FE model at BDF
+// rtol = atol = 1e-6 (its model and method until now), seeds 1-10, the free vibration after the
+// exit cut to 0.05 s to keep it cheap (both runs alike). One crossing is a chaotic sample, not a
 // converged number (the bouncing steel wheels; docs/validation.md: seed 7 at rtol 1e-6, 1e-7,
 // 1e-8 gives mid2 2.62, 2.33, 1.83; any change of the step sequence draws new samples), so
 // statistics are compared: each mid-span impact factor's mean within three standard errors of a
 // difference of 10-sample means, 3 sqrt((s_a² + s_b²) / 10) (99.7 % for independent samples: a
 // bias above ~25 % of the mean fails), and the standard deviations within a factor 2.5 (the F
 // test's 99 % point on the variances for 9 and 9 degrees of freedom is 6.54). Measured (this
-// file's runs): means 2.08, 2.51, 2.09 against 2.06, 2.17, 2.31 (differences 0.15, 1.9, 1.1
-// standard errors), standard deviations 0.28, 0.28, 0.51 against 0.33, 0.48, 0.35; with the full 0.5 s after
-// the exit another draw: 1.81, 2.09, 2.39 against 1.83, 2.22, 2.39. 41,000 steps against
-// 73,000 a seed, 0.4 of BDF's CPU time.
+// file's runs): means 2.00, 2.37, 2.19 against 2.09, 2.26, 2.27 (differences -0.63, +0.54, -0.40
+// standard errors), standard deviations 0.35, 0.35, 0.53 against 0.31, 0.57, 0.31. About 7,600
+// steps against 73,000 a seed. (α on the full FE model, shipped before: 41,000 steps, means
+// 2.08, 2.51, 2.09.)
 TEST(ShippedAlpha, RoughRoadImpactFactorStatisticsOverTenSeedsMatchBdf) {
-  EXPECT_EQ(load_case(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_rough.toml", {}).integrator.method,
-            IntegrationMethod::GeneralizedAlpha);
+  const CaseSpec shipped = load_case(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_rough.toml", {});
+  EXPECT_EQ(shipped.integrator.method, IntegrationMethod::GeneralizedAlpha);
+  EXPECT_TRUE(shipped.reduction.enabled);
+  EXPECT_DOUBLE_EQ(shipped.reduction.cutoff_Hz, 166.0);
   constexpr int seeds = 10;
   std::vector<std::vector<double>> alpha, bdf;  // [probe][seed]
   auto collect = [&](const std::vector<std::string>& extra, std::vector<std::vector<double>>& into) {
@@ -101,7 +104,9 @@ TEST(ShippedAlpha, RoughRoadImpactFactorStatisticsOverTenSeedsMatchBdf) {
     }
   };
   collect({}, alpha);
-  collect({"integrator.method=\"bdf\"", "integrator.rtol=1e-6", "integrator.atol=1e-6"}, bdf);
+  collect({"beam.reduction.enabled=false", "integrator.method=\"bdf\"", "integrator.rtol=1e-6",
+           "integrator.atol=1e-6"},
+          bdf);
   ASSERT_EQ(alpha.size(), 3u);
   ASSERT_EQ(bdf.size(), 3u);
   auto mean = [](const std::vector<double>& v) {
