@@ -215,10 +215,10 @@ const ProbeErrorEstimate* estimate_of(const RunSummary& s, const std::string& pr
 }
 
 void print_error_estimate(const ErrorEstimate& e) {
-  fmt::print("  error estimate: {} elements a span, order {:.3g} ({}){}; {} more runs, {:.3f} s\n",
+  fmt::print("  error estimate: {} elements a span, order {:.3g} ({}){}{}; {} more runs, {:.3f} s\n",
              fmt::join(e.elements_per_span, ", "), e.order.order, order_source(e.order, e.elements_per_span.size()),
-             e.rtol.size() == 2 ? fmt::format(", rtol {:g} against {:g}", e.rtol[0], e.rtol[1]) : "", e.refined_runs,
-             e.wall_time_s);
+             e.rtol.size() == 2 ? fmt::format(", rtol {:g} against {:g}", e.rtol[0], e.rtol[1]) : "",
+             e.covers_modes ? ", the modal beam against full FE" : "", e.refined_runs, e.wall_time_s);
 }
 
 void print_summary(const RunSummary& s) {

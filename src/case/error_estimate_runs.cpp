@@ -56,25 +56,37 @@ ErrorEstimatePlan plan_error_estimate(const CaseSpec& spec) {
     tight.output.error_estimate = false;
     plan.tight = std::move(tight);
   }
+  if (spec.reduction.enabled) {  // the modes left out are an error of their own, not the mesh's
+    CaseSpec full = spec;
+    full.reduction.enabled = false;
+    full.output.error_estimate = false;
+    plan.full_model = std::move(full);
+  }
   return plan;
 }
 
 ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSummary& base,
-                                     const std::vector<RunSummary>& refined, const RunSummary* tight) {
+                                     const std::vector<RunSummary>& refined, const RunSummary* tight,
+                                     const RunSummary* full_model) {
   if (refined.size() != plan.refined.size() || refined.empty()) {
     throw std::invalid_argument("combine_error_estimate: one summary per refined mesh");
   }
   if (plan.tight.has_value() != (tight != nullptr)) {
     throw std::invalid_argument("combine_error_estimate: the tight run is missing or not planned");
   }
+  if (plan.full_model.has_value() != (full_model != nullptr)) {
+    throw std::invalid_argument("combine_error_estimate: the full FE run is missing or not planned");
+  }
   ErrorEstimate e;
   e.elements_per_span = plan.elements_per_span;
-  e.refined_runs = static_cast<int>(refined.size()) + (tight ? 1 : 0);
+  e.refined_runs = static_cast<int>(refined.size()) + (tight ? 1 : 0) + (full_model ? 1 : 0);
+  e.covers_modes = full_model != nullptr;
   // Every quantity's values coarse to fine and at the tight tolerance, and where its error goes
   // once the order (from all of them) is known.
   struct Pending {
     std::vector<double> v;
     double tight = 0.0;
+    double full = 0.0;
     QuantityError* into = nullptr;
   };
   std::vector<Pending> pending;
@@ -84,9 +96,10 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
     ProbeErrorEstimate& pe = e.probes.emplace_back();
     pe.probe = p.probe.name;
     auto take = [&](QuantityError& into, double scale, auto value_of) {
-      Pending x{{value_of(p)}, 0.0, &into};
+      Pending x{{value_of(p)}, 0.0, 0.0, &into};
       for (const RunSummary& r : refined) x.v.push_back(value_of(probe_named(r, p.probe.name, "refined")));
       x.tight = tight ? value_of(probe_named(*tight, p.probe.name, "tight")) : x.v.front();
+      x.full = full_model ? value_of(probe_named(*full_model, p.probe.name, "full FE")) : x.v.front();
       if (x.v.size() == 3) triples.push_back({x.v[0], x.v[1], x.v[2], scale});
       pending.push_back(std::move(x));
     };
@@ -95,14 +108,15 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
     take(pe.min, am, [](const ProbeSummary& q) { return q.min.value; });
     const bool all_if = p.impact_factor && std::all_of(refined.begin(), refined.end(), [&](const RunSummary& r) {
                           return probe_named(r, p.probe.name, "refined").impact_factor.has_value();
-                        }) && (!tight || probe_named(*tight, p.probe.name, "tight").impact_factor.has_value());
+                        }) && (!tight || probe_named(*tight, p.probe.name, "tight").impact_factor.has_value()) &&
+                        (!full_model || probe_named(*full_model, p.probe.name, "full FE").impact_factor.has_value());
     if (all_if) {
       take(pe.impact_factor.emplace(), std::abs(p.impact_factor->value),
            [](const ProbeSummary& q) { return q.impact_factor->value; });
     }
   }
   e.order = mesh_order(triples, refined.size() + 1);
-  for (const Pending& x : pending) *x.into = quantity_error(x.v, e.order.order, x.tight);
+  for (const Pending& x : pending) *x.into = quantity_error(x.v, e.order.order, x.tight, x.full);
   return e;
 }
 
@@ -147,7 +161,13 @@ ErrorEstimateOutcome run_error_estimate(const CaseSpec& spec, const RunSummary& 
     tight = one(*plan.tight, fmt::format("rtol {:g}, atol {:g}", plan.tight->integrator.rtol, plan.tight->integrator.atol));
     if (!tight) return out;
   }
-  ErrorEstimate e = combine_error_estimate(plan, base, refined, tight ? &*tight : nullptr);
+  std::optional<RunSummary> full_model;
+  if (plan.full_model) {
+    full_model = one(*plan.full_model, "the full FE model");
+    if (!full_model) return out;
+  }
+  ErrorEstimate e =
+      combine_error_estimate(plan, base, refined, tight ? &*tight : nullptr, full_model ? &*full_model : nullptr);
   if (plan.tight) e.rtol = {spec.integrator.rtol, plan.tight->integrator.rtol};
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.estimate = std::move(e);

@@ -74,7 +74,7 @@ RailErrorEstimateOutcome estimate_rail_errors(const CaseSpec& spec, const std::v
   }
   e.order = mesh_order(triples, levels.size());
   for (const auto& v : values) {
-    auto error_of = [&](std::size_t q) { return quantity_error(v[q], e.order.order, v[q].front()); };
+    auto error_of = [&](std::size_t q) { return quantity_error(v[q], e.order.order, v[q].front(), v[q].front()); };
     e.trains.push_back({error_of(0), error_of(1), error_of(2)});
   }
   std::vector<double> governing;
@@ -83,7 +83,7 @@ RailErrorEstimateOutcome estimate_rail_errors(const CaseSpec& spec, const std::v
     for (const RailTrainResult& r : level) worst = std::max(worst, r.max_acc);
     governing.push_back(worst);
   }
-  e.max_acc = quantity_error(governing, e.order.order, governing.front());
+  e.max_acc = quantity_error(governing, e.order.order, governing.front(), governing.front());
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.estimate = std::move(e);
   return out;

@@ -86,19 +86,20 @@ Json integrator_json(const RunSummary& s, const IntegratorOptions& options) {
 // A probe's error bar (vbi/simulate/error_estimate.hpp): the absolute errors, the meshes'
 // extrapolated values, and the two parts of each error.
 void add_error_estimate(const ProbeErrorEstimate& e, Json& j) {
-  Json error, extrapolated, mesh, tolerance;
+  Json error, extrapolated, mesh, tolerance, modes;
   auto put = [&](const char* name, const QuantityError& q) {
     error[name] = q.error;
     extrapolated[name] = q.extrapolated;
     mesh[name] = q.mesh_error;
     tolerance[name] = q.tolerance_error;
+    modes[name] = q.modes_error;
   };
   if (e.impact_factor) put("impact_factor", *e.impact_factor);
   put("min", e.min);
   put("max", e.max);
   j["error_estimate"] = std::move(error);
   j["extrapolated"] = std::move(extrapolated);
-  j["error_parts"] = Json{{"mesh", std::move(mesh)}, {"tolerance", std::move(tolerance)}};
+  j["error_parts"] = Json{{"mesh", std::move(mesh)}, {"tolerance", std::move(tolerance)}, {"modes", std::move(modes)}};
 }
 
 Json error_estimate_json(const ErrorEstimate& e) {
@@ -108,6 +109,7 @@ Json error_estimate_json(const ErrorEstimate& e) {
   j["order"] = e.order.order;
   j["order_source"] = order_source(e.order, e.elements_per_span.size());
   j["rtol"] = e.rtol;
+  j["covers_modes"] = e.covers_modes;
   j["refined_runs"] = e.refined_runs;
   j["wall_time_s"] = e.wall_time_s;
   return j;

@@ -45,12 +45,13 @@ bool exceeds_tolerance(double error, double value, double tolerance) {
   return of > 0.0 && error > tolerance * of * (1.0 + rounding);
 }
 
-QuantityError quantity_error(std::span<const double> v, double order, double tight_value) {
+QuantityError quantity_error(std::span<const double> v, double order, double tight_value, double full_model_value) {
   QuantityError q;
   q.extrapolated = richardson_extrapolate(v, order);
   q.mesh_error = std::abs(v.front() - q.extrapolated);
   q.tolerance_error = std::abs(v.front() - tight_value);
-  q.error = q.mesh_error + q.tolerance_error;
+  q.modes_error = std::abs(v.front() - full_model_value);
+  q.error = q.mesh_error + q.tolerance_error + q.modes_error;
   return q;
 }
 

@@ -78,23 +78,35 @@ TEST(ErrorEstimate, MovingLoadImpactFactorErrorIsWithinAFactorThreeOfTheTrueErro
   }
 }
 
-// The test: the 3-span vehicle case as shipped (4 elements a span, α at rtol 1e-3):
-// the 16-element impact factors lie within twice the estimate of the 4-element ones (two
-// meshes at the element's cautious order, and the tolerance part from rtol 1e-4).
+// The test: the 3-span vehicle case as shipped (4 elements a span, the modal beam up
+// to 250 Hz, α at rtol 3e-4): the impact factors of the full FE model on 16 elements at a tenth
+// of that tolerance lie within twice the estimate of the shipped run's (two meshes at the
+// element's cautious order, the tolerance part from rtol 3e-5, and the modal beam's truncation
+// against full FE on 4 elements). Measured: differences 1.0e-3, 1.15e-2, 1.51e-2 against
+// estimates 9.6e-4, 1.46e-2, 2.46e-2 (modes parts 7.0e-4, 8.0e-4, 1.3e-3; without them mid1's
+// 2.6e-4 would miss its difference by 3.8 times).
 TEST(ErrorEstimate, ThreeSpanVehicleSixteenElementImpactFactorsLieWithinTwiceTheFourElementEstimate) {
   const CaseSpec spec = load_case(cases + "bridge_3span_vehicle.toml", {});
+  ASSERT_TRUE(spec.reduction.enabled);
   const RunSummary r = run_with_estimate(spec);
   ASSERT_TRUE(r.error_estimate);
   EXPECT_EQ(r.error_estimate->elements_per_span, (std::vector<int>{4, 8}));
-  EXPECT_EQ(r.error_estimate->rtol, (std::vector<double>{1e-3, 1e-4}));
-  const RunSummary fine = run_case(load_case(cases + "bridge_3span_vehicle.toml", {"beam.elements_per_span=16"}));
+  ASSERT_EQ(r.error_estimate->rtol.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.error_estimate->rtol[0], 3e-4);
+  EXPECT_DOUBLE_EQ(r.error_estimate->rtol[1], 3e-5);
+  EXPECT_TRUE(r.error_estimate->covers_modes);
+  EXPECT_EQ(r.error_estimate->refined_runs, 3);
+  const RunSummary fine = run_case(load_case(
+      cases + "bridge_3span_vehicle.toml",
+      {"beam.elements_per_span=16", "beam.reduction.enabled=false", "integrator.rtol=3e-5", "integrator.atol=3e-5"}));
   ASSERT_EQ(fine.status, RunStatus::Ok) << fine.message;
   for (const char* name : {"mid1", "mid2", "mid3"}) {
     const double coarse = probe(r, name).impact_factor->value, reference = probe(fine, name).impact_factor->value;
     const QuantityError& e = *estimate(r, name).impact_factor;
     std::printf("[ measured ] %s: IF %.6f (4 el.) against %.6f (16 el.): difference %.3e, estimate %.3e (mesh %.3e, "
-                "tolerance %.3e)\n",
-                name, coarse, reference, std::abs(coarse - reference), e.error, e.mesh_error, e.tolerance_error);
+                "tolerance %.3e, modes %.3e)\n",
+                name, coarse, reference, std::abs(coarse - reference), e.error, e.mesh_error, e.tolerance_error,
+                e.modes_error);
     EXPECT_LE(std::abs(coarse - reference), 2.0 * e.error) << name;
   }
   // mid2 is the paper's 0.9 % case (1.2030 against 1.2136): the estimate must see it.
@@ -136,6 +148,22 @@ TEST(ErrorEstimatePlan, StepIntegratedRunTakesTwoMeshesAndATenthOfItsTolerances)
   // Three meshes when asked.
   const CaseSpec three = load_case(cases + "bridge_3span_vehicle.toml", {"output.error_estimate_meshes=3"});
   EXPECT_EQ(plan_error_estimate(three).elements_per_span, (std::vector<int>{4, 8, 16}));
+}
+
+// A modal beam's truncation is measured, not taken for a mesh error: the case's mesh again on
+// the full FE model (same method and tolerances); a full FE case has no such run.
+TEST(ErrorEstimatePlan, ModalBeamIsRunAgainOnTheFullFeModelAndAFullFeBeamIsNot) {
+  const CaseSpec modal = load_case(cases + "bridge_3span_vehicle.toml", {});
+  ASSERT_TRUE(modal.reduction.enabled);
+  const ErrorEstimatePlan plan = plan_error_estimate(modal);
+  ASSERT_TRUE(plan.full_model);
+  EXPECT_FALSE(plan.full_model->reduction.enabled);
+  EXPECT_EQ(plan.full_model->beam.elements_per_span, modal.beam.elements_per_span);
+  EXPECT_DOUBLE_EQ(plan.full_model->integrator.rtol, modal.integrator.rtol);
+  EXPECT_FALSE(plan.full_model->output.error_estimate);
+  for (const CaseSpec& c : plan.refined) EXPECT_TRUE(c.reduction.enabled);  // the meshes refine the modal beam
+  const CaseSpec full = load_case(cases + "bridge_3span_vehicle.toml", {"beam.reduction.enabled=false"});
+  EXPECT_FALSE(plan_error_estimate(full).full_model);
 }
 
 TEST(ErrorEstimatePlan, MeshCountOutsideTwoOrThreeIsRefusedWithItsKey) {

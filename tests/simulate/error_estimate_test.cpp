@@ -35,6 +35,21 @@ TEST(RichardsonExtrapolation, TwoMeshesAtTheRightOrderGiveTheLimit) {
   EXPECT_NEAR(std::abs(w[0] - richardson_extrapolate(w, known_mesh_order)), 4.0 / 3.0 * std::abs(w[1] - w[0]), 1e-15);
 }
 
+// The three parts of a quantity's error add: the mesh part from Richardson, the tolerance part
+// from the tight run, the modes part from the full FE model (each 0 when its run is the base).
+TEST(QuantityErrorParts, MeshToleranceAndModalTruncationAddAndEachVanishesWithoutItsRun) {
+  const std::array<double, 2> v{power_law(1.2, 1e-2, 2.0, 4), power_law(1.2, 1e-2, 2.0, 8)};
+  const QuantityError q = quantity_error(v, 2.0, v[0] + 3e-5, v[0] - 7e-4);
+  EXPECT_NEAR(q.mesh_error, std::abs(v[0] - 1.2), 1e-15);
+  EXPECT_NEAR(q.tolerance_error, 3e-5, 1e-15);
+  EXPECT_NEAR(q.modes_error, 7e-4, 1e-15);
+  EXPECT_DOUBLE_EQ(q.error, q.mesh_error + q.tolerance_error + q.modes_error);
+  const QuantityError none = quantity_error(v, 2.0, v[0], v[0]);
+  EXPECT_EQ(none.tolerance_error, 0.0);
+  EXPECT_EQ(none.modes_error, 0.0);
+  EXPECT_DOUBLE_EQ(none.error, none.mesh_error);
+}
+
 TEST(RichardsonExtrapolation, PooledOrderWeighsEachQuantityByItsScale) {
   // Two quantities of order 3 at different magnitudes: their pooled order is 3.
   std::vector<MeshTriple> t;

@@ -1,7 +1,7 @@
-// The shipped 3-span vehicle cases run the generalised-α method (issue 24: defaults that are
-// fast and converged). Each shipped file, as vbi run reads it, against the same file at BDF
-// rtol = atol = 1e-8 (the full FE model, the tight reference): the issue's bounds are 0.5 % on
-// every impact factor and 1 ms on the braking stop.
+// The shipped 3-span vehicle cases run the generalised-α method on a modal beam (issue 24:
+// defaults that are fast and converged). Each shipped file, as vbi run reads it, against the
+// same file on the full FE model at BDF rtol = atol = 1e-8 (the tight reference): the issue's
+// bounds are 0.5 % on every impact factor and 1 ms on the braking stop.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,17 +24,28 @@ RunSummary run_case(const std::string& file, const std::vector<std::string>& ove
 }
 
 const std::vector<std::string> tight_bdf{"integrator.method=\"bdf\"", "integrator.rtol=1e-8", "integrator.atol=1e-8"};
+// The same on the full FE model, for the files that ship a modal beam.
+const std::vector<std::string> tight_full_fe_bdf{"beam.reduction.enabled=false", "integrator.method=\"bdf\"",
+                                                 "integrator.rtol=1e-8", "integrator.atol=1e-8"};
 
-// Measured: the three mid-span impact factors 4e-7, 6.5e-5 and 5.0e-4 relative from the
-// reference (alpha, rtol 1e-3: 2,138 steps, with soft restarts at the node crossings and the
-// vehicle Jacobian kept across them; BDF 1e-8: 50,757).
+// A shipped file's beam is the modal beam cut at 1.5 times the wheel hop (250 Hz).
+void expect_modal_beam_cut_at_250_Hz(const std::string& file) {
+  const CaseSpec spec = load_case(std::string(VBI_SOURCE_DIR) + "/cases/" + file, {});
+  EXPECT_EQ(spec.integrator.method, IntegrationMethod::GeneralizedAlpha) << file;
+  EXPECT_TRUE(spec.reduction.enabled) << file;
+  EXPECT_DOUBLE_EQ(spec.reduction.cutoff_Hz, 250.0) << file;
+}
+
+// Measured: the three mid-span impact factors -5.6e-4, -6.8e-4 and +1.1e-3 relative from the
+// reference (alpha, rtol 3e-4, on the 15 modes up to 250 Hz: 1,560 steps; BDF 1e-8 on full FE:
+// 50,750). Of that, the modal truncation (the same modal beam at BDF 1e-8): -5.7e-4, -5.6e-4,
+// -1.8e-4. (Full FE at alpha rtol 1e-3, shipped before: 4e-7, 1.3e-5, 6.0e-4 in 2,030 steps.)
 TEST(ShippedAlpha, ThreeSpanVehicleImpactFactorsMatchTightBdf) {
   const RunSummary shipped = run_case("bridge_3span_vehicle.toml", {});
-  const RunSummary ref = run_case("bridge_3span_vehicle.toml", tight_bdf);
+  const RunSummary ref = run_case("bridge_3span_vehicle.toml", tight_full_fe_bdf);
   ASSERT_EQ(shipped.status, RunStatus::Ok) << shipped.message;
   ASSERT_EQ(ref.status, RunStatus::Ok) << ref.message;
-  EXPECT_EQ(load_case(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_vehicle.toml", {}).integrator.method,
-            IntegrationMethod::GeneralizedAlpha);
+  expect_modal_beam_cut_at_250_Hz("bridge_3span_vehicle.toml");
   int compared = 0;
   for (std::size_t p = 0; p < ref.probes.size(); ++p) {
     if (!ref.probes[p].impact_factor) continue;
@@ -48,13 +59,16 @@ TEST(ShippedAlpha, ThreeSpanVehicleImpactFactorsMatchTightBdf) {
   EXPECT_EQ(compared, 3);
 }
 
-// Measured: the stop 0.21 ms after the reference's (alpha, rtol 1e-4, rho_infinity 0.3: 5,391
-// steps; at the default 0.5: 0.68 ms, 8,653 steps; BDF 1e-8: 85,505), the impact factors within
-// 3.5e-4. It moves by a few tenths of a millisecond with the Newton matrix's history: the locked
+// Measured: the stop 0.12 ms after the reference's (alpha, rtol 1e-4, rho_infinity 0.3, on the
+// 17 modes up to 250 Hz with the longitudinal ones: 2,451 steps; at the default 0.5: 0.34 ms,
+// 5,130 steps; BDF 1e-8 on full FE: 85,505), the impact factors within 5.8e-4 (the modal beam at
+// BDF 1e-8: the stop 0.45 ms later, 1.0e-3). (Full FE at alpha, shipped before: 0.21 ms, 3.5e-4
+// in 5,391 steps.) It moves by a few tenths of a millisecond with the Newton matrix's history: the locked
 // wheel's stop is a root of the rolling speed, whose slope at the stop is small.
 TEST(ShippedAlpha, ThreeSpanBrakingStopsAtTheTimeOfTightBdf) {
   const RunSummary shipped = run_case("bridge_3span_braking.toml", {});
-  const RunSummary ref = run_case("bridge_3span_braking.toml", tight_bdf);
+  const RunSummary ref = run_case("bridge_3span_braking.toml", tight_full_fe_bdf);
+  expect_modal_beam_cut_at_250_Hz("bridge_3span_braking.toml");
   ASSERT_EQ(shipped.status, RunStatus::Ok) << shipped.message;
   ASSERT_EQ(ref.status, RunStatus::Ok) << ref.message;
   ASSERT_TRUE(shipped.stop_time_s.has_value() && ref.stop_time_s.has_value());
@@ -68,25 +82,23 @@ TEST(ShippedAlpha, ThreeSpanBrakingStopsAtTheTimeOfTightBdf) {
   }
 }
 
-// cases/bridge_3span_rough.toml (ISO class C; α at rtol = atol = 1e-3 on the modal beam cut at
-// the wheel hop, 166 Hz: 12 modes and the static correction) against the full FE model at BDF
-// rtol = atol = 1e-6 (its model and method until now), seeds 1-10, the free vibration after the
-// exit cut to 0.05 s to keep it cheap (both runs alike). One crossing is a chaotic sample, not a
-// converged number (the bouncing steel wheels; docs/validation.md: seed 7 at rtol 1e-6, 1e-7,
-// 1e-8 gives mid2 2.62, 2.33, 1.83; any change of the step sequence draws new samples), so
-// statistics are compared: each mid-span impact factor's mean within three standard errors of a
-// difference of 10-sample means, 3 sqrt((s_a² + s_b²) / 10) (99.7 % for independent samples: a
-// bias above ~25 % of the mean fails), and the standard deviations within a factor 2.5 (the F
-// test's 99 % point on the variances for 9 and 9 degrees of freedom is 6.54). Measured (this
-// file's runs): means 2.00, 2.37, 2.19 against 2.09, 2.26, 2.27 (differences -0.63, +0.54, -0.40
-// standard errors), standard deviations 0.35, 0.35, 0.53 against 0.31, 0.57, 0.31. About 7,600
-// steps against 73,000 a seed. (α on the full FE model, shipped before: 41,000 steps, means
-// 2.08, 2.51, 2.09.)
+// cases/bridge_3span_rough.toml (ISO class C; α at rtol = atol = 1e-3 on the modal beam of the
+// 3-span vehicle case, 15 modes up to 250 Hz and the static correction) against the full FE
+// model at BDF rtol = atol = 1e-6 (its model and method until now), seeds 1-10, the free
+// vibration after the exit cut to 0.05 s to keep it cheap (both runs alike). One crossing is a
+// chaotic sample, not a converged number (the bouncing steel wheels; docs/validation.md: seed 7
+// at rtol 1e-6, 1e-7, 1e-8 gives mid2 2.62, 2.33, 1.83; any change of the step sequence draws
+// new samples), so statistics are compared: each mid-span impact factor's mean within three
+// standard errors of a difference of 10-sample means, 3 sqrt((s_a² + s_b²) / 10) (99.7 % for
+// independent samples: a bias above ~25 % of the mean fails), and the standard deviations
+// within a factor 2.5 (the F test's 99 % point on the variances for 9 and 9 degrees of freedom
+// is 6.54). Measured (this file's runs): means 1.92, 2.25, 2.13 against 2.09, 2.26, 2.27
+// (differences -1.21, -0.03, -0.89 standard errors), standard deviations 0.32, 0.48, 0.39
+// against 0.31, 0.57, 0.31; about 12,000 steps against 73,000 a seed. (Cut at the hop itself,
+// 166 Hz: -0.63, +0.54, -0.40 in 7,600 steps; α on the full FE model, shipped before: 41,000
+// steps, means 2.08, 2.51, 2.09.)
 TEST(ShippedAlpha, RoughRoadImpactFactorStatisticsOverTenSeedsMatchBdf) {
-  const CaseSpec shipped = load_case(std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_rough.toml", {});
-  EXPECT_EQ(shipped.integrator.method, IntegrationMethod::GeneralizedAlpha);
-  EXPECT_TRUE(shipped.reduction.enabled);
-  EXPECT_DOUBLE_EQ(shipped.reduction.cutoff_Hz, 166.0);
+  expect_modal_beam_cut_at_250_Hz("bridge_3span_rough.toml");
   constexpr int seeds = 10;
   std::vector<std::vector<double>> alpha, bdf;  // [probe][seed]
   auto collect = [&](const std::vector<std::string>& extra, std::vector<std::vector<double>>& into) {

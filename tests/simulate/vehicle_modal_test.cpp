@@ -15,15 +15,16 @@
 namespace vbi {
 namespace {
 
-// The Table 3 vehicle on the 3-span bridge (cases/bridge_3span_vehicle.toml) as shipped, full
-// FE, against the same case on the modes below its wheel-hop frequency (the Hertz wheels on
-// 350 kg axles: 154 and 166 Hz) with the static correction. The bound on the impact
-// factors is 1 %; measured 0.25 % (12 modes; the shipped case runs alpha, 0.21 % under BDF).
+// The Table 3 vehicle on the 3-span bridge (cases/bridge_3span_vehicle.toml) on the full FE
+// model (the file ships a modal beam cut at 1.5 times the hop: shipped_alpha_test.cpp), against
+// the same case on the modes below its wheel-hop frequency (the Hertz wheels on 350 kg axles:
+// 154 and 166 Hz) with the static correction, both with the file's method. The bound on the impact
+// factors is 1 %; measured 0.17 % (12 modes; 0.21 % under BDF at 1e-8).
 // Below the rule the error grows: 9 modes (80 Hz)
 // leave 0.9 %, 8 modes 1 %.
 TEST(VehicleModalBeam, WheelHopCutoffKeepsTheThreeSpanImpactFactorsWithinOnePercentOfFullFe) {
   const std::string path = std::string(VBI_SOURCE_DIR) + "/cases/bridge_3span_vehicle.toml";
-  const CaseSpec full_case = load_case(path, {});
+  const CaseSpec full_case = load_case(path, {"beam.reduction.enabled=false"});
   const auto beam = std::make_shared<const BeamModel>(BeamModel::build(full_case.beam));
   const VehicleSimulationSpec full = make_vehicle_simulation(full_case, beam);
   const double hop_Hz = VehicleBridgeSystem(full).highest_wheel_hop_Hz();

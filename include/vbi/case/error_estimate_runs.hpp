@@ -22,6 +22,7 @@ struct ErrorEstimatePlan {
   std::vector<int> elements_per_span;  ///< N, 2N (, 4N)
   std::vector<CaseSpec> refined;       ///< 2N (, 4N), the case's tolerances
   std::optional<CaseSpec> tight;       ///< N at rtol / 10 and atol / 10 (not for the exact method)
+  std::optional<CaseSpec> full_model;  ///< a modal beam ([beam.reduction]): N on the full FE model
 };
 
 /// Throws CaseError (key output.error_estimate) for a case without a beam ([mechanism]) or on a
@@ -29,10 +30,11 @@ struct ErrorEstimatePlan {
 [[nodiscard]] ErrorEstimatePlan plan_error_estimate(const CaseSpec& spec);
 
 /// The estimate from the case's own run and the plan's: `refined` in the plan's order, `tight`
-/// when the plan has one. Probes are matched by name. Throws std::invalid_argument when a run
-/// is missing or lacks a probe of the base run.
+/// and `full_model` when the plan has them. Probes are matched by name. Throws
+/// std::invalid_argument when a run is missing or lacks a probe of the base run.
 [[nodiscard]] ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSummary& base,
-                                                   const std::vector<RunSummary>& refined, const RunSummary* tight);
+                                                   const std::vector<RunSummary>& refined, const RunSummary* tight,
+                                                   const RunSummary* full_model = nullptr);
 
 /// Runs one case without history (the CLI's sweep passes its own, which shares beams and bases).
 using CaseRunner = std::function<RunSummary(const CaseSpec&)>;

@@ -32,9 +32,11 @@ inline constexpr double max_observed_order = 8.0;
 
 /// One quantity's estimate: absolute, in the quantity's unit.
 struct QuantityError {
-  double error = 0.0;            ///< mesh + tolerance
+  double error = 0.0;            ///< mesh + tolerance + modes
   double mesh_error = 0.0;       ///< |v₁ − v∞|
   double tolerance_error = 0.0;  ///< |v(rtol) − v(rtol / 10)|; 0 for the exact method
+  /// A modal beam's truncation: |v(modes) − v(full FE)| on the case's mesh; 0 on a full FE beam.
+  double modes_error = 0.0;
   double extrapolated = 0.0;     ///< v∞ of the meshes (Richardson)
 };
 
@@ -56,6 +58,7 @@ struct ErrorEstimate {
   /// With three meshes the order pooled over every probe quantity, else the element's known one.
   MeshOrder order;
   std::vector<double> rtol;    ///< the case's, and the tight run's (step-integrated methods only)
+  bool covers_modes = false;   ///< a modal beam: its truncation was measured against full FE
   std::vector<ProbeErrorEstimate> probes;  ///< in the run's probe order
   int refined_runs = 0;
   double wall_time_s = 0.0;  ///< of the refined runs together
@@ -86,8 +89,10 @@ struct MeshTriple {
 /// tolerance (or within 4 ulp of it: tol × value is how the user reads the bound) passes.
 [[nodiscard]] bool exceeds_tolerance(double error, double value, double tolerance);
 
-/// One quantity's error: the values coarse to fine at `order`, and the base mesh's value at the
-/// tight tolerance (the base value itself when there is no tight run).
-[[nodiscard]] QuantityError quantity_error(std::span<const double> coarse_to_fine, double order, double tight_value);
+/// One quantity's error: the values coarse to fine at `order`, the base mesh's value at the
+/// tight tolerance (the base value itself when there is no tight run) and, for a modal beam,
+/// on the full FE model (the base value itself for a full FE beam).
+[[nodiscard]] QuantityError quantity_error(std::span<const double> coarse_to_fine, double order, double tight_value,
+                                           double full_model_value);
 
 }  // namespace vbi
