@@ -27,6 +27,9 @@ foreach(room IN LISTS VBI_TEST_ROOMS)
     # build's compile time), and its floating point is the same (no contraction, no fast math).
     target_compile_options(vbi_${room}_tests PRIVATE -O1)
   endif()
+  # (No precompiled header here, unlike the library: through one, GCC 12 loses the standard
+  # headers' system-header status and -Warray-bounds fires on std::string's operator+ in 8 test
+  # files at -O1, its known false positive.)
   if(room STREQUAL "output")  # reads history.h5 back with the HDF5 C library
     target_link_libraries(vbi_${room}_tests PRIVATE hdf5::hdf5 hdf5::hdf5_hl)
   endif()

@@ -116,6 +116,7 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
                                 BeamModeKind::Vertical);
     }
     modal_damping_ = phi_.transpose() * (beam.damping() * phi_);
+    phi_t_ = phi_.transpose();
   } else {
     n_ = beam.active_dof_count();
     mass_solver_.factor(beam.mass(), n_ <= dense_limit);
@@ -298,7 +299,7 @@ void BeamDynamics::shape_at(double x, Shape& s, bool generalized) const {
     s.mu.setZero(n_);
     for (int k = 0; k < s.count; ++k) {
       const auto c = static_cast<std::size_t>(k);
-      const auto row = phi_.row(s.index[c]).transpose();
+      const auto row = phi_t_.col(s.index[c]);
       s.mw += s.w[c] * row;
       s.mdw += s.dw[c] * row;
       s.mddw += s.ddw[c] * row;

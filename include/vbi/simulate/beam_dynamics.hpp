@@ -201,6 +201,7 @@ class BeamDynamics {
  private:
   // Modal representation
   Eigen::MatrixXd phi_;            // active DOFs × modes
+  Eigen::MatrixXd phi_t_;          // Φᵀ, modes × active DOFs: one DOF's modal values contiguous (shape_at)
   Eigen::VectorXd omega2_;         // ω²
   Eigen::MatrixXd modal_damping_;  // Φᵀ C Φ
   std::vector<double> modal_f_Hz_;
