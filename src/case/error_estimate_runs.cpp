@@ -81,8 +81,8 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
   e.elements_per_span = plan.elements_per_span;
   e.refined_runs = static_cast<int>(refined.size()) + (tight ? 1 : 0) + (full_model ? 1 : 0);
   e.covers_modes = full_model != nullptr;
-  // Every quantity's values coarse to fine and at the tight tolerance, and where its error goes
-  // once the order (from all of them) is known.
+  // Every quantity's values coarse to fine, at the tight tolerance and on the full FE model, and
+  // where its error goes once the order (from all of them) is known.
   struct Pending {
     std::vector<double> v;
     double tight = 0.0;
@@ -106,10 +106,13 @@ ErrorEstimate combine_error_estimate(const ErrorEstimatePlan& plan, const RunSum
     const double am = abs_max_of(p);
     take(pe.max, am, [](const ProbeSummary& q) { return q.max.value; });
     take(pe.min, am, [](const ProbeSummary& q) { return q.min.value; });
-    const bool all_if = p.impact_factor && std::all_of(refined.begin(), refined.end(), [&](const RunSummary& r) {
-                          return probe_named(r, p.probe.name, "refined").impact_factor.has_value();
-                        }) && (!tight || probe_named(*tight, p.probe.name, "tight").impact_factor.has_value()) &&
-                        (!full_model || probe_named(*full_model, p.probe.name, "full FE").impact_factor.has_value());
+    auto has_if = [&](const RunSummary* r, const char* which) {
+      return r == nullptr || probe_named(*r, p.probe.name, which).impact_factor.has_value();
+    };
+    const bool all_if = p.impact_factor &&
+                        std::all_of(refined.begin(), refined.end(),
+                                    [&](const RunSummary& r) { return has_if(&r, "refined"); }) &&
+                        has_if(tight, "tight") && has_if(full_model, "full FE");
     if (all_if) {
       take(pe.impact_factor.emplace(), std::abs(p.impact_factor->value),
            [](const ProbeSummary& q) { return q.impact_factor->value; });

@@ -84,7 +84,7 @@ Json integrator_json(const RunSummary& s, const IntegratorOptions& options) {
 }
 
 // A probe's error bar (vbi/simulate/error_estimate.hpp): the absolute errors, the meshes'
-// extrapolated values, and the two parts of each error.
+// extrapolated values, and the three parts of each error (mesh, tolerance, modes).
 void add_error_estimate(const ProbeErrorEstimate& e, Json& j) {
   Json error, extrapolated, mesh, tolerance, modes;
   auto put = [&](const char* name, const QuantityError& q) {
