@@ -225,6 +225,62 @@ void PartitionedDynamics::solve_accelerations(double t, const ConstVecRef& exter
   qddi = a.reduced_rhs;
 }
 
+void PartitionedDynamics::force_response(const ConstVecRef& force, Eigen::VectorXd& qdd_change,
+                                         Eigen::VectorXd& lambda_change) {
+  const Eigen::Index n = coordinate_count(model_);
+  const Eigen::Index m = constraint_count(model_);
+  Augmented& a = augmented_;
+  if (!a.valid || force.size() != n) {
+    throw ModelError(fmt::format("PartitionedDynamics::force_response: needs solve_accelerations at this "
+                                 "configuration and {} generalized forces (got {})",
+                                 n, force.size()));
+  }
+  const auto& ind = partition_.independent;
+  const auto& dep = partition_.dependent;
+  if (!a.reduced) {
+    a.rhs.head(n) = force;
+    a.rhs.tail(m).setZero();
+    a.x = a.lu.solve(a.rhs);
+    qdd_change = a.x.head(n);
+    lambda_change = a.x.tail(m);
+    a.rhs.tail(m) = a.gamma;  // (the next solve with other forces reads it)
+    return;
+  }
+  if (m == 0) {
+    qdd_change = force.cwiseQuotient(a.mass);
+    lambda_change.resize(0);
+    return;
+  }
+  // As solve_accelerations without c (it does not depend on the loads): Bᵀ F, then Φ_dᵀ Δλ = (F − N Δq'')_d.
+  const auto ni = static_cast<Eigen::Index>(ind.size());
+  a.residual_d.resize(m);
+  for (Eigen::Index k = 0; k < m; ++k) a.residual_d[k] = force[dep[static_cast<std::size_t>(k)]];
+  a.reduced_rhs.resize(ni);
+  for (Eigen::Index j = 0; j < ni; ++j) a.reduced_rhs[j] = force[ind[static_cast<std::size_t>(j)]];
+  a.reduced_rhs.noalias() -= a.D.transpose() * a.residual_d;
+  a.llt.solveInPlace(a.reduced_rhs);
+  qdd_change.resize(n);
+  scatter(a.reduced_rhs, ind, qdd_change);
+  a.x.noalias() = -(a.D * a.reduced_rhs);
+  scatter(a.x, dep, qdd_change);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::Index d = dep[static_cast<std::size_t>(k)];
+    a.residual_d[k] = force[d] - a.mass[d] * qdd_change[d];
+  }
+  if (jacobian_current_ && a.t == t_last_) {
+    lambda_change = a.residual_d;
+    detail::lu_transpose_solve_in_place(work_.lu, lambda_change, a.work_vector);
+  } else {
+    lambda_change = a.phi_d.transpose().solve(a.residual_d);
+  }
+}
+
+void PartitionedDynamics::set_accelerations(const ConstVecRef& qdd, const ConstVecRef& lambda, VecRef qddi) {
+  qdd_ = qdd;
+  lambda_ = lambda;
+  gather(qdd_, partition_.independent, qddi);
+}
+
 void PartitionedDynamics::evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi,
                                    const ConstVecRef& external, VecRef qddi) {
   solve_configuration(t, qi, qdi);

@@ -1,6 +1,7 @@
 #include "vbi/simulate/road.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace vbi {
@@ -8,10 +9,19 @@ namespace vbi {
 Road::Road(const BeamDynamics* deck, double deck_length_m, std::shared_ptr<const RoadProfile> profile)
     : deck_(deck), deck_length_m_(deck_length_m), profile_(std::move(profile)) {}
 
-RoadSurface Road::surface(double x_m, const ConstVectorRef& d, const ConstVectorRef& dv,
+bool Road::on_deck(double x_m, double vx_m_per_s) const {
+  const double band = 1e-10 * std::max(1.0, deck_length_m_);
+  if (vx_m_per_s != 0.0) {
+    if (std::abs(x_m) <= band) return vx_m_per_s > 0.0;                   // onto the deck, or off it backwards
+    if (std::abs(x_m - deck_length_m_) <= band) return vx_m_per_s < 0.0;  // off the far end, or back onto it
+  }
+  return on_deck(x_m);
+}
+
+RoadSurface Road::surface(double x_m, double vx_m_per_s, const ConstVectorRef& d, const ConstVectorRef& dv,
                           BeamDynamics::Shape& shape) const {
   RoadSurface s;
-  s.on_deck = on_deck(x_m);
+  s.on_deck = on_deck(x_m, vx_m_per_s);
   if (deck_ != nullptr && s.on_deck) {
     deck_->shape_at(x_m, shape);
     s.height_m = shape.w_of(d);

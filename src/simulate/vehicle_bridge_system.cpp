@@ -90,12 +90,12 @@ std::vector<double> VehicleBridgeSystem::modal_frequencies_Hz() const {
 
 void VehicleBridgeSystem::kinematics(Vehicle& v) const {
   v.read_wheel_centres();
-  for (WheelContact& c : v.contact) c.on_beam = road_.on_deck(c.x_m);
+  for (WheelContact& c : v.contact) c.on_beam = road_.on_deck(c.x_m, c.vx);
 }
 
 void VehicleBridgeSystem::surface(const ConstVectorRef& d, const ConstVectorRef& dv, std::size_t wheel_index,
                                   WheelContact& c) const {
-  const RoadSurface s = road_.surface(c.x_m, d, dv, shapes_[wheel_index]);
+  const RoadSurface s = road_.surface(c.x_m, c.vx, d, dv, shapes_[wheel_index]);
   c.w = s.height_m;
   c.slope = s.slope;
   c.w_rate = s.height_rate_m_per_s;
@@ -124,8 +124,26 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
   // The configurations and contact values of an ensure_contacts() at this (t, y) stand (the
   // root functions' evaluation at an accepted step, before its probes ask for accelerations).
   if (!(contacts_valid_ && cached_at(t, y))) evaluate_contacts(t, y);
-  if (!rigid_wheels_.empty() && !static_phase_) solve_rigid_contacts(t, d, dv);
-  for (const auto& vp : vehicles_) vp->accelerate(t, ydot.segment(vp->offset, 2 * vp->ni), !static_phase_);
+  const bool rigid = !rigid_wheels_.empty() && !static_phase_;
+  if (rigid) solve_rigid_contacts(t, d, dv);
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    Vehicle& v = *vehicles_[k];
+    auto zdot = ydot.segment(v.offset, 2 * v.ni);
+    if (rigid && rigid_work_->vehicle[k].size() != 0) {
+      // The rigid solve's responses give this vehicle's accelerations (affine in its λ).
+      RigidCoupling& c = *rigid_work_;
+      v.contact_loads(!static_phase_);
+      c.qdd_change = c.base_qdd[k];
+      c.qdd_change.noalias() += c.vehicle[k] * c.lambda;
+      c.multiplier_change = c.base_multipliers[k];
+      c.multiplier_change.noalias() += c.vehicle_multipliers[k] * c.lambda;
+      v.dynamics->set_accelerations(c.qdd_change, c.multiplier_change, v.qddi);
+      mbd::gather(v.dynamics->qd(), v.dynamics->partition().independent, zdot.head(v.ni));
+      zdot.tail(v.ni) = v.qddi;
+    } else {
+      v.accelerate(t, zdot, !static_phase_);
+    }
+  }
   if (n_ > 0) {
     ydot.head(n_) = dv;
     beam_->internal_force(d, dv, work_force_);

@@ -75,13 +75,17 @@ struct VehicleBridgeSystem::RigidCoupling {
   Eigen::MatrixXd A;                      // ë_i per unit λ_j (= ė_i per unit impulse)
   Eigen::VectorXd e_acc0;                 // ë_i with λ = 0 (Baumgarte terms excluded)
   std::vector<Eigen::MatrixXd> vehicle;   // per vehicle: Δq̈ per unit λ of each rigid wheel (columns: all R)
+  // Per vehicle: q̈ and its multipliers with λ = 0, and Δ(multipliers) per unit λ (columns: all R);
+  // the evaluation's accelerations are then base + vehicle λ, without a third solve.
+  std::vector<Eigen::VectorXd> base_qdd, base_multipliers;
+  std::vector<Eigen::MatrixXd> vehicle_multipliers;
   Eigen::MatrixXd beam;                   // Δd̈ per unit λ_j
   // The wheel centres' accelerations: ÿ_i, ẍ_i with λ = 0, and per unit λ_j (Y, X).
   Eigen::VectorXd ydd0, xdd0;
   Eigen::MatrixXd Y, X;
   Eigen::VectorXd dd0;                    // d̈ with λ = 0
   // Work arrays of one evaluation.
-  Eigen::VectorXd scratch, base, unit, b, lambda;
+  Eigen::VectorXd scratch, unit, b, lambda, force, qdd_change, multiplier_change;
   std::vector<Eigen::Index> mine;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };

@@ -53,6 +53,9 @@ void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) c
   out.Y.setZero(R, R);
   out.X.setZero(R, R);
   out.vehicle.resize(vehicles_.size());
+  out.base_qdd.resize(vehicles_.size());
+  out.base_multipliers.resize(vehicles_.size());
+  out.vehicle_multipliers.resize(vehicles_.size());
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     Vehicle& v = *vehicles_[k];
     std::vector<Eigen::Index>& mine = out.mine;
@@ -67,18 +70,23 @@ void VehicleBridgeSystem::rigid_vehicle_response(double t, RigidCoupling& out) c
     v.contact_loads(!static_phase_);
     scratch.resize(v.ni);
     v.dynamics->solve_accelerations(t, v.external, scratch);
-    Eigen::VectorXd& base = out.base;
-    base = v.dynamics->qdd();
+    const Eigen::VectorXd& base = v.dynamics->qdd();
+    out.base_qdd[k] = base;
+    out.base_multipliers[k] = v.dynamics->lambda();
     out.vehicle[k].setZero(base.size(), R);
+    out.vehicle_multipliers[k].setZero(out.base_multipliers[k].size(), R);
     for (const Eigen::Index r : mine) {
       out.ydd0(r) = base[index_of(r, mbd::Coordinate::Y)];
       out.xdd0(r) = base[index_of(r, mbd::Coordinate::X)];
     }
+    // A unit normal force on each rigid wheel, from the same factors.
+    out.force.setZero(base.size());
     for (const Eigen::Index c : mine) {
-      v.external[index_of(c, mbd::Coordinate::Y)] += 1.0;
-      v.dynamics->solve_accelerations(t, v.external, scratch);
-      v.external[index_of(c, mbd::Coordinate::Y)] -= 1.0;
-      out.vehicle[k].col(c) = v.dynamics->qdd() - base;
+      out.force[index_of(c, mbd::Coordinate::Y)] = 1.0;
+      v.dynamics->force_response(out.force, out.qdd_change, out.multiplier_change);
+      out.force[index_of(c, mbd::Coordinate::Y)] = 0.0;
+      out.vehicle[k].col(c) = out.qdd_change;
+      out.vehicle_multipliers[k].col(c) = out.multiplier_change;
       for (const Eigen::Index r : mine) {
         out.Y(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::Y), c);
         out.X(r, c) = out.vehicle[k](index_of(r, mbd::Coordinate::X), c);

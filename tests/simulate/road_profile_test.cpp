@@ -17,6 +17,7 @@
 #include "vbi/case/load_case.hpp"
 #include "vbi/integrate/integrator.hpp"
 #include "vbi/loads/road_profile.hpp"
+#include "vbi/simulate/road.hpp"
 #include "vbi/simulate/run.hpp"
 #include "vbi/simulate/vehicle_bridge_system.hpp"
 #include "vehicle_fixtures.hpp"
@@ -203,6 +204,29 @@ TEST(RoadProfile, SprungMassOnARigidWheelOverABumpIsTheBaseExcitedOscillator) {
   EXPECT_LT(dz, 1e-5 * z_peak);
   EXPECT_LT(da, 1e-5 * a_peak);
   EXPECT_LT(wheel_off, 1e-6 * 0.02);
+}
+
+// A contact point at an end of the deck, within rounding of it (a located crossing), is on the
+// side it moves to; a hair beyond the 1e-10 band, or at rest, the plain rule x in [0, L] holds.
+TEST(RoadDeckEnds, AContactPointAtAnEndWithinRoundingIsOnTheSideItMovesTo) {
+  const double length = 25.0;
+  const Road road(nullptr, length);
+  for (const double x : {length, length * (1 + 1e-15), length * (1 - 1e-15)}) {
+    EXPECT_FALSE(road.on_deck(x, 27.8)) << x;  // leaving forwards
+    EXPECT_TRUE(road.on_deck(x, -27.8)) << x;  // coming back onto it
+  }
+  for (const double x : {0.0, 1e-15, -1e-15}) {
+    EXPECT_TRUE(road.on_deck(x, 27.8)) << x;   // entering
+    EXPECT_FALSE(road.on_deck(x, -27.8)) << x; // leaving backwards
+  }
+  EXPECT_TRUE(road.on_deck(length, 0.0));
+  EXPECT_TRUE(road.on_deck(0.0, 0.0));
+  EXPECT_FALSE(road.on_deck(-1e-15, 0.0));
+  // Outside the band (1e-10 L = 2.5e-9 m) the direction does not matter.
+  EXPECT_FALSE(road.on_deck(length + 1e-8, -27.8));
+  EXPECT_TRUE(road.on_deck(length - 1e-8, 27.8));
+  EXPECT_TRUE(road.on_deck(1e-8, -27.8));
+  EXPECT_FALSE(road.on_deck(-1e-8, 27.8));
 }
 
 }  // namespace

@@ -23,6 +23,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+#include <string>
+#include <sstream>
+#include <limits>
+#include <fstream>
 #include <cstdio>
 
 #include "simulate_fixtures.hpp"
@@ -231,6 +236,45 @@ TEST(YangYauBenchmark, ShippedCaseMaximaOnTheBridgeConvergeToTheIndependentSolut
 TEST(YangYauBenchmark, AdamsMethodOnTheShippedCaseMeetsTheSameBounds) {
   shipped_case_against_the_reference({"integrator.method=\"adams\"", "integrator.rtol=1e-7", "integrator.atol=1e-7"},
                                      "Adams, rtol 1e-7");
+}
+
+// Where the wheel leaves the beam (x = L) the road's slope jumps from the beam end's rotation to
+// the flat road's 0: the rigid wheel's vertical velocity must jump with it (the impact,
+// rigid_impact), v θ_L ≈ 5e-4 m/s here. The located crossing's x rounds to either side of L;
+// until 2026-12-25 the side decided whether the impact was taken (the Adams run at rtol 1e-7 and
+// the one at 1e-9 differed by 1.2e-3 of the mass's acceleration peak after the exit). Now the
+// event state belongs to the road after it. Checked: 1 ms after the exit the axle moves with the
+// flat road, |v_y| below 1e-6 m/s (without the impact, the Baumgarte term leaves ~4e-4 m/s then),
+// at both tolerances and with the shipped method.
+TEST(YangYauBenchmark, RigidWheelLeavingTheBeamMovesWithTheFlatRoadAtEveryTolerance) {
+  const std::string path = std::string(VBI_SOURCE_DIR) + "/cases/yang_yau_1997.toml";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf() << "\n[[probes]]\nname = \"axle_vy\"\nquantity = \"vy\"\nbody = \"axle\"\n";
+  const double t_exit = L / v;
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{"integrator.method=\"adams\"", "integrator.rtol=1e-7", "integrator.atol=1e-7"},
+        std::vector<std::string>{"integrator.method=\"adams\"", "integrator.rtol=1e-9", "integrator.atol=1e-9"},
+        std::vector<std::string>{}}) {
+    std::vector<std::string> all{"output.interval=\"0.5 ms\""};
+    all.insert(all.end(), sets.begin(), sets.end());
+    SCOPED_TRACE(sets.empty() ? std::string("shipped") : sets[1]);
+    const CaseSpec spec = load_case_from_string(text.str(), "yang_yau_axle.toml", all);
+    const auto beam = std::make_shared<const BeamModel>(BeamModel::build(spec.beam));
+    testing::Collect history;
+    const RunSummary r = run_vehicle_simulation(make_vehicle_simulation(spec, beam), &history);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const std::size_t tc = history.column("t_s"), vc = history.column("axle_vy_m_per_s");
+    ASSERT_LT(vc, history.columns.size());
+    double after = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& row : history.rows) {
+      if (row[tc] >= t_exit + 1e-3) {
+        after = row[vc];
+        break;
+      }
+    }
+    EXPECT_LT(std::abs(after), 1e-6) << "axle v_y 1 ms after the exit";
+  }
 }
 
 }  // namespace

@@ -62,6 +62,14 @@ class PartitionedDynamics {
   /// system's unit-load responses) only solve again. The augmented LU is the fallback when the
   /// reduced matrix is not positive definite (a massless independent coordinate).
   void solve_accelerations(double t, const ConstVecRef& external, VecRef qddi);
+  /// What `force` (generalized, 3 nb entries) added to the external forces of the last
+  /// solve_accelerations would add to q'' and λ, from that solve's factors: the accelerations are
+  /// affine in the loads, so a coupled system's unit-load responses need no force evaluation.
+  /// Call it only after solve_accelerations at the current configuration (throws otherwise).
+  void force_response(const ConstVecRef& force, Eigen::VectorXd& qdd_change, Eigen::VectorXd& lambda_change);
+  /// Sets q'' and λ to a combination of the last solve and its force_response()s (what
+  /// solve_accelerations with those forces would give, to rounding) and writes q''_i.
+  void set_accelerations(const ConstVecRef& qdd, const ConstVecRef& lambda, VecRef qddi);
   /// Both steps.
   void evaluate(double t, const ConstVecRef& qi, const ConstVecRef& qdi, const ConstVecRef& external,
                 VecRef qddi);

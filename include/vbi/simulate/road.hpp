@@ -37,6 +37,11 @@ class Road {
   Road(const BeamDynamics* deck, double deck_length_m, std::shared_ptr<const RoadProfile> profile = nullptr);
 
   [[nodiscard]] bool on_deck(double x_m) const { return x_m >= 0.0 && x_m <= deck_length_m_; }
+  /// The same for a contact point moving at vx, which at an end of the deck (within 1e-10 of its
+  /// length: the rounding of a located crossing) is on the side it moves to. A crossing's event
+  /// state then belongs to the road after it, whichever side of the end its x rounded to: a rigid
+  /// wheel's impact where the slope jumps (rigid_impact) and the restart's rates see that road.
+  [[nodiscard]] bool on_deck(double x_m, double vx_m_per_s) const;
   [[nodiscard]] double deck_length_m() const { return deck_length_m_; }
   /// A surface profile on the road (false: smooth, r ≡ 0).
   [[nodiscard]] bool has_profile() const { return profile_ != nullptr; }
@@ -45,7 +50,7 @@ class Road {
 
   /// The surface at x from the beam's generalized displacements d and rates dv. On a flexible
   /// deck `shape` is left holding the shape functions at x (for loads and accelerations).
-  [[nodiscard]] RoadSurface surface(double x_m, const ConstVectorRef& d, const ConstVectorRef& dv,
+  [[nodiscard]] RoadSurface surface(double x_m, double vx_m_per_s, const ConstVectorRef& d, const ConstVectorRef& dv,
                                     BeamDynamics::Shape& shape) const;
   /// z(x) alone (no rates).
   [[nodiscard]] double height_m(double x_m, const ConstVectorRef& d, BeamDynamics::Shape& shape) const;
