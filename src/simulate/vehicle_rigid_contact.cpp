@@ -150,7 +150,7 @@ void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d
   }
 }
 
-Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y) const {
+Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y, RigidImpactParts* parts) const {
   if (rigid_wheels_.empty()) return {};
   ensure(t, y);
   RigidCoupling coupling;
@@ -162,7 +162,25 @@ Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y) const {
     overlap_rate(r) = vehicles_[k]->contact[i].overlap_rate;
   }
   // Impulses P (N s) with A P = −ė = δ̇: the velocity jumps are the unit-force responses times P.
-  Eigen::VectorXd impulse = coupling.A.partialPivLu().solve(overlap_rate);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(coupling.A);
+  Eigen::VectorXd impulse = lu.solve(overlap_rate);
+  if (parts != nullptr) {
+    // ė against the surface the wheel leaves: the same as against the new one but at a deck end,
+    // where the deck's ẇ + ẋ w' drops out or comes in. What that ė asks for is the drift the
+    // integration left (Baumgarte keeps it at the tolerance's level); the rest is the kink's.
+    Eigen::VectorXd drift = overlap_rate;
+    for (Eigen::Index r = 0; r < R; ++r) {
+      const auto [k, i] = rigid_wheels_[static_cast<std::size_t>(r)];
+      const WheelContact& c = vehicles_[k]->contact[i];
+      if (beam_ == nullptr || !road_.at_deck_end(c.x_m)) continue;
+      BeamDynamics::Shape s;
+      beam_->shape_at(c.x_m, s);
+      const double deck_rate = s.w_of(y.segment(n_, n_)) + c.vx * s.dot(s.dw, s.mdw, y.head(n_));
+      drift(r) += c.on_beam ? -deck_rate : deck_rate;
+    }
+    parts->from_kink = impulse - lu.solve(drift);
+    parts->compliance = coupling.A.diagonal();
+  }
   if (n_ > 0) y.segment(n_, n_) += coupling.beam * impulse;
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {
     const Vehicle& v = *vehicles_[k];
@@ -195,17 +213,26 @@ void VehicleBridgeSystem::rigid_events(double t, Vector& y, const std::vector<in
     lift_off = true;
   }
   // Where the road's slope jumps (onto and off the bridge) the impact keeps the wheels on it. A
-  // wheel that needs a tensile impulse (the road falls away under it, e.g. onto a sagging span),
-  // or whose force jumps to tension across the event (no root in between), would leave the
-  // road right here. Impulses below 1e-9 of the vehicle's load times 1 s are rounding.
-  const Eigen::VectorXd impulse = rigid_impact(t, y);
+  // wheel that needs a tensile impulse from the kink (the road falls away under it, e.g. onto a
+  // sagging span), or whose force jumps to tension across the event (no root in between), would
+  // leave the road right here. A tensile kink impulse P lifts the wheel for a flight of height
+  // P² a / (2 N) (a: ė per unit impulse, N: the force that presses it back after the impact);
+  // one below the run's resolution of positions (atol times the deck's deflection scale) is the
+  // located crossing's own error: its interpolated beam state is off by about that much. Measured
+  // on the 3-span deck with rigid wheels: a wheel entering the unloaded deck P = −0.016 N s,
+  // 8e-11 m; the rear wheel onto the tilted deck end −4.5 N s, 6e-6 m.
+  RigidImpactParts parts;
+  (void)rigid_impact(t, y, &parts);
   ensure(t, y);
+  const double resolved_m = spec_.integrator.atol * (beam_ ? beam_->deflection_scale_m() : 1e-3);
   for (std::size_t r = 0; r < rigid_wheels_.size() && valid && !lift_off; ++r) {
     const auto [k, i] = rigid_wheels_[r];
     const Vehicle& v = *vehicles_[k];
     const WheelContact& c = v.contact[i];
-    const bool pulled =
-        !spec_.moving_mass && impulse(static_cast<Eigen::Index>(r)) < -1e-9 * vehicle_load_N(v.model);
+    const auto ri = static_cast<Eigen::Index>(r);
+    const double p = parts.from_kink(ri);
+    const bool pulled = !spec_.moving_mass && p < 0.0 &&
+                        (c.normal_N <= 0.0 || p * p * parts.compliance(ri) / (2.0 * c.normal_N) > resolved_m);
     if (pulled || c.normal_N < 0.0) {
       summary.events.push_back({ContactEventKind::LiftOff, t, c.x_m, v.name + "." + v.wheels[i].name});
       lift_off = true;

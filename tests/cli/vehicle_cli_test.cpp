@@ -109,12 +109,12 @@ TEST(VehicleCases, BrakingCaseStopsNearThePapersTimeOnTheElasticAndTheRigidBridg
 // The Table 3 vehicle on rigid (continuous) wheels: the rear wheel rolls from the approach onto
 // the bridge end A, which the front wheel (0.6 m ahead) has already tilted down. Following that
 // kink takes a tensile impulse, so a rigid wheel would leave the road there: vbi reports the
-// lift-off where the rear wheel reaches x = 0, at t = (1.55 + 0.6) m / (50 km/h) = 0.15480 s.
-// On the full FE model at rtol 1e-3 (the file's model and tolerance until 2026-12-25): the
-// file's modal cut-off is taken from the Hertz wheels' hop, and rigid wheels have none
-// (docs/case-format.md). On the 250 Hz modal beam, and on full FE at the file's 3e-4, a lift-off
-// of the front wheel is reported at its entry (x = 0, t = 0.1116 s) while its force stays at
-// 4658 N: an event at the entry's kink, noted in issue 24.
+// lift-off where the rear wheel reaches x = 0, at t = (1.55 + 0.6) m / (50 km/h) = 0.15480 s,
+// and only that one: as the file runs (the 250 Hz modal beam, rtol 3e-4) and on the full FE model
+// at 1e-3 and 1e-4. The front wheel's entry onto the unloaded deck is no lift-off: its kink
+// impulse (the interpolated beam state at the located crossing, P = -0.016 N s) lifts it by 8e-11 m,
+// below what the run resolves. Until 2026-12-25 it was reported at some tolerances and
+// invalidated the run from t = 0.1116 s on.
 TEST(VehicleCases, RigidWheelsLiftOffWhereTheRearWheelEntersTheTiltedBridgeEnd) {
   const fs::path dir = fresh("rigid");
   fs::create_directories(dir);
@@ -127,13 +127,18 @@ TEST(VehicleCases, RigidWheelsLiftOffWhereTheRearWheelEntersTheTiltedBridgeEnd) 
     text.replace(at, 17, "contact = \"rigid\"");
   }
   std::ofstream(dir / "rigid.toml") << text;
-  const Result r = run_vbi("run " + (dir / "rigid.toml").string() + " --set integrator.linear=dense --set beam.reduction.enabled=false"
-                           " --set integrator.rtol=1e-3 --set integrator.atol=1e-3 -o " +
-                           (dir / "out").string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("contact: car.rear lift_off at t = 0.1548"), std::string::npos) << r.output;
-  const Json summary = read_json(dir / "out" / "summary.json");
-  EXPECT_NEAR(number_at(summary, "/contact/valid_until_s"), 2.15 / (50 / 3.6), 1e-5);
+  for (const std::string& sets : {std::string(""),
+                                 std::string(" --set beam.reduction.enabled=false --set integrator.rtol=1e-3 --set integrator.atol=1e-3"),
+                                 std::string(" --set beam.reduction.enabled=false --set integrator.rtol=1e-4 --set integrator.atol=1e-4")}) {
+    SCOPED_TRACE(sets);
+    const Result r = run_vbi("run " + (dir / "rigid.toml").string() + " --set integrator.linear=dense" + sets + " --force -o " +
+                             (dir / "out").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("contact: car.rear lift_off at t = 0.1548"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("car.front lift_off"), std::string::npos) << r.output;
+    const Json summary = read_json(dir / "out" / "summary.json");
+    EXPECT_NEAR(number_at(summary, "/contact/valid_until_s"), 2.15 / (50 / 3.6), 1e-5);
+  }
 }
 
 TEST(VehicleCases, SpeedSweepWritesOneRowPerSpeed) {

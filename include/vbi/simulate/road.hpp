@@ -42,6 +42,8 @@ class Road {
   /// state then belongs to the road after it, whichever side of the end its x rounded to: a rigid
   /// wheel's impact where the slope jumps (rigid_impact) and the restart's rates see that road.
   [[nodiscard]] bool on_deck(double x_m, double vx_m_per_s) const;
+  /// x within that band of either end of the deck.
+  [[nodiscard]] bool at_deck_end(double x_m) const;
   [[nodiscard]] double deck_length_m() const { return deck_length_m_; }
   /// A surface profile on the road (false: smooth, r ≡ 0).
   [[nodiscard]] bool has_profile() const { return profile_ != nullptr; }

@@ -156,8 +156,13 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// Where the road's slope jumps under a rigid wheel (onto and off the bridge), the contact
   /// velocity ė = ẏ − ẇ − ẋ w' jumps: an impulse P per rigid wheel (the same coupled operator as
   /// the accelerations) makes ė = 0 again. Changes y (vehicle and beam velocities); returns P (N s,
-  /// pressing +).
-  Eigen::VectorXd rigid_impact(double t, Vector& y) const;
+  /// pressing +). `parts`, if given: the part of P that the surface's kink asks for, without the
+  /// part that corrects the drift of ė the integration left (0 at an interior node, where the
+  /// beam's surface is smooth), and each wheel's ė per unit impulse.
+  struct RigidImpactParts {
+    Eigen::VectorXd from_kink, compliance;
+  };
+  Eigen::VectorXd rigid_impact(double t, Vector& y, RigidImpactParts* parts = nullptr) const;
   /// The rigid wheels at an event: lift-off roots, the impact where the road's slope jumps, and
   /// a tensile impulse or force right after it (vehicle_rigid_contact.cpp).
   void rigid_events(double t, Vector& y, const std::vector<int>& found, RunSummary& summary) const;
