@@ -231,7 +231,9 @@ void VehicleBridgeSystem::events(double t, const ConstVectorRef& y, VectorRef g)
 }
 
 Discontinuity VehicleBridgeSystem::event_discontinuity(const std::vector<int>& found) const {
-  if (!beam_ || !rigid_wheels_.empty()) return Discontinuity::Jump;
+  // (rigid wheels too: at an interior node the beam's surface is C¹, their velocities do not
+  // jump, only the accelerations; rigid_events takes an impact only at the deck's ends)
+  if (!beam_) return Discontinuity::Jump;
   const auto last_node = static_cast<int>(nodes_.size()) - 1;
   bool kink = false;
   for (const auto& v : vehicles_) {

@@ -221,6 +221,13 @@ void VehicleBridgeSystem::rigid_events(double t, Vector& y, const std::vector<in
   // located crossing's own error: its interpolated beam state is off by about that much. Measured
   // on the 3-span deck with rigid wheels: a wheel entering the unloaded deck P = −0.016 N s,
   // 8e-11 m; the rear wheel onto the tilted deck end −4.5 N s, 6e-6 m.
+  // (only there: an interior node is no kink, and the drift of ė is Baumgarte's to correct)
+  bool at_end = false;
+  for (const auto& [k, i] : rigid_wheels_) at_end = at_end || road_.at_deck_end(vehicles_[k]->contact[i].x_m);
+  if (!at_end) {
+    if (lift_off && valid) summary.valid_until_s = t;
+    return;
+  }
   RigidImpactParts parts;
   (void)rigid_impact(t, y, &parts);
   ensure(t, y);
