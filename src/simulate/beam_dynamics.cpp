@@ -116,6 +116,9 @@ BeamDynamics::BeamDynamics(const BeamModel& beam, const BeamReduction& reduction
                                 BeamModeKind::Vertical);
     }
     modal_damping_ = phi_.transpose() * (beam.damping() * phi_);
+    Eigen::MatrixXd off = modal_damping_;
+    off.diagonal().setZero();
+    modal_damping_diagonal_ = (off.array() == 0.0).all();
     phi_t_ = phi_.transpose();
   } else {
     n_ = beam.active_dof_count();
@@ -352,6 +355,12 @@ double BeamDynamics::energy(const ConstVectorRef& d, const ConstVectorRef& v) co
 void BeamDynamics::NewtonBlock::prepare(double gamma) {
   gamma_ = gamma;
   // (I − γJ) with J = [0 I; −M⁻¹K −M⁻¹C] reduces to (M + γC + γ²K) x₂ = M b₂ − γ K b₁.
+  if (beam_.reduction_.enabled && beam_.modal_damping_diagonal_) {
+    modal_diagonal_ = Eigen::VectorXd::Ones(beam_.n_) + gamma * beam_.modal_damping_.diagonal() +
+                      (gamma * gamma) * beam_.omega2_;
+    return;
+  }
+  modal_diagonal_.resize(0);
   if (beam_.reduction_.enabled) {
     Eigen::MatrixXd a = gamma * beam_.modal_damping_;
     a.diagonal() += Eigen::VectorXd::Ones(beam_.n_) + gamma * gamma * beam_.omega2_;
@@ -401,7 +410,11 @@ void BeamDynamics::NewtonBlock::solve(VectorRef b_d, VectorRef b_v) const {
   Eigen::VectorXd& r = r_;
   if (beam_.reduction_.enabled) {
     r = b_v - gamma_ * beam_.omega2_.cwiseProduct(b_d);
-    x2 = modal_.solve(r);
+    if (modal_diagonal_.size() > 0) {
+      x2 = r.cwiseQuotient(modal_diagonal_);
+    } else {
+      x2 = modal_.solve(r);
+    }
   } else {
     r.noalias() = beam_.beam_.mass() * b_v;
     r.noalias() -= gamma_ * (beam_.beam_.stiffness() * b_d);
@@ -421,7 +434,10 @@ void BeamDynamics::NewtonBlock::solve(VectorRef b_d, VectorRef b_v) const {
 }
 
 Eigen::VectorXd BeamDynamics::NewtonBlock::load_response(const Eigen::VectorXd& load) const {
-  if (beam_.reduction_.enabled) return gamma_ * modal_.solve(load);
+  if (beam_.reduction_.enabled) {
+    return modal_diagonal_.size() > 0 ? Eigen::VectorXd(gamma_ * load.cwiseQuotient(modal_diagonal_))
+                                      : Eigen::VectorXd(gamma_ * modal_.solve(load));
+  }
   if (banded()) {
     Eigen::VectorXd x = load;
     banded_.solve_in_place(x);

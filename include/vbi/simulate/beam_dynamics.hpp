@@ -195,6 +195,9 @@ class BeamDynamics {
     BandedCholesky banded_;
     [[nodiscard]] bool banded() const { return bandwidth_ >= 0 && bandwidth_ <= banded_limit; }
     Eigen::PartialPivLU<Eigen::MatrixXd> modal_;
+    // A modal beam whose Φᵀ C Φ is diagonal (no damping, or modal damping ratios): the block is
+    // the diagonal 1 + γ c_j + γ² ω_j², solved by division (its LU gives the same to rounding).
+    Eigen::VectorXd modal_diagonal_;
     mutable Eigen::VectorXd x_, r_;  // solve()'s work vectors
   };
 
@@ -204,6 +207,7 @@ class BeamDynamics {
   Eigen::MatrixXd phi_t_;          // Φᵀ, modes × active DOFs: one DOF's modal values contiguous (shape_at)
   Eigen::VectorXd omega2_;         // ω²
   Eigen::MatrixXd modal_damping_;  // Φᵀ C Φ
+  bool modal_damping_diagonal_ = false;  // its off-diagonal entries are all exactly 0
   std::vector<double> modal_f_Hz_;
   std::vector<bool> modal_vertical_;  // per kept mode: a vertical (bending) mode
   std::vector<std::unique_ptr<ProbeFunctional>> probes_;
