@@ -3,11 +3,12 @@
 // difference quotient in a rate solves the same configuration again). The kept path against a
 // fresh PartitionedDynamics at the same configuration and velocities, on a double pendulum whose
 // constraints are nonlinear in q and whose accelerations depend on the velocities (centripetal
-// terms in γ).
+// terms in γ). And the unit-force responses taken from those factors (force_response).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "vbi/mbd/dynamics.hpp"
 #include "vbi/mbd/partition.hpp"
@@ -57,6 +58,51 @@ TEST(KeptReducedFactor, SameConfigurationOtherVelocitiesGivesTheFreshSolveExactl
   // And the velocities matter (the centripetal terms): keeping the velocity-dependent part too
   // would have returned the slow solve's accelerations.
   EXPECT_GT((acc_slow - acc_fresh).norm(), 1e-3 * acc_fresh.norm());
+}
+
+// The accelerations are affine in the external forces: force_response(F) from the factors of
+// one solve, added to it, is what a solve with F added gives (the rigid wheels' coupled solve
+// takes its unit-force responses this way, vehicle_rigid_contact.cpp). The reference is the
+// second solve; the two differ by rounding (the same factors, another order of operations).
+TEST(KeptReducedFactor, ForceResponseAddedToASolveIsTheSolveWithThatForce) {
+  const Model model = double_pendulum();
+  State s = zero_state(model);
+  const double a0 = -0.5236, a1 = -1.0472;
+  const Vec2 c0(0.5 * std::cos(a0), 0.5 * std::sin(a0));
+  set_body(s, 0, c0, a0);
+  set_body(s, 1, 2.0 * c0 + Vec2(0.5 * std::cos(a1), 0.5 * std::sin(a1)), a1);
+  const Partition p = choose_partition(model, constraint_jacobian(model, s.q, 0.0));
+  const NewtonOptions newton{1e-13, 25};
+  PartitionedDynamics dynamics(model, p, s, newton), reference(model, p, s, newton);
+  const Eigen::Index ni = dynamics.independent_count();
+  const Eigen::VectorXd qi = gather(s.q, p.independent), qdi = Eigen::VectorXd::Constant(ni, 2.0);
+  Eigen::VectorXd external = Eigen::VectorXd::Zero(6), acc(ni), acc_ref(ni);
+  external << 3.0, -20.0, 0.5, -1.0, -10.0, 0.0;
+  const double t = 0.2;
+  dynamics.evaluate(t, qi, qdi, external, acc);
+  const Eigen::VectorXd base_qdd = dynamics.qdd(), base_lambda = dynamics.lambda();
+  for (int c = 0; c < 6; ++c) {
+    Eigen::VectorXd force = Eigen::VectorXd::Zero(6), dqdd, dlambda;
+    force[c] = 7.0;
+    dynamics.force_response(force, dqdd, dlambda);
+    reference.evaluate(t, qi, qdi, external + force, acc_ref);
+    const Eigen::VectorXd qdd = base_qdd + dqdd, lambda = base_lambda + dlambda;
+    const double e_qdd = (qdd - reference.qdd()).norm() / reference.qdd().norm();
+    const double e_lambda = (lambda - reference.lambda()).norm() / reference.lambda().norm();
+    std::printf("force on coordinate %d: q'' %.1e, lambda %.1e\n", c, e_qdd, e_lambda);
+    // Rounding: a few ε of the conditioning of these 6 × 6 and 4 × 4 systems (measured 2e-17 to
+    // 3.4e-16).
+    EXPECT_LT(e_qdd, 1e-13) << c;
+    EXPECT_LT(e_lambda, 1e-13) << c;
+    // And the combination set as the solve's result reads back as its q''_i.
+    dynamics.set_accelerations(qdd, lambda, acc);
+    EXPECT_LT((acc - acc_ref).norm(), 1e-13 * acc_ref.norm()) << c;
+    dynamics.evaluate(t, qi, qdi, external, acc);  // (back to the base solve for the next column)
+  }
+  // Without a solve at this configuration there is nothing to respond from.
+  PartitionedDynamics unsolved(model, p, s, newton);
+  Eigen::VectorXd dqdd, dlambda;
+  EXPECT_THROW(unsolved.force_response(Eigen::VectorXd::Zero(6), dqdd, dlambda), ModelError);
 }
 
 }  // namespace
