@@ -300,13 +300,17 @@ void BeamDynamics::shape_at(double x, Shape& s, bool generalized) const {
     s.mdw.setZero(n_);
     s.mddw.setZero(n_);
     s.mu.setZero(n_);
+    // An element's axial DOFs have N_u only, its vertical ones N_w and its derivatives only: the
+    // zero terms are skipped (adding them changes no bit).
     for (int k = 0; k < s.count; ++k) {
       const auto c = static_cast<std::size_t>(k);
       const auto row = phi_t_.col(s.index[c]);
-      s.mw += s.w[c] * row;
-      s.mdw += s.dw[c] * row;
-      s.mddw += s.ddw[c] * row;
-      s.mu += s.u[c] * row;
+      if (s.w[c] != 0.0 || s.dw[c] != 0.0 || s.ddw[c] != 0.0) {
+        s.mw += s.w[c] * row;
+        s.mdw += s.dw[c] * row;
+        s.mddw += s.ddw[c] * row;
+      }
+      if (s.u[c] != 0.0) s.mu += s.u[c] * row;
     }
   }
 }
