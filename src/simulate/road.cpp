@@ -9,22 +9,15 @@ namespace vbi {
 Road::Road(const BeamDynamics* deck, double deck_length_m, std::shared_ptr<const RoadProfile> profile)
     : deck_(deck), deck_length_m_(deck_length_m), profile_(std::move(profile)) {}
 
-namespace {
-double end_band_m(double deck_length_m) { return 1e-10 * std::max(1.0, deck_length_m); }
-}  // namespace
-
 bool Road::at_deck_end(double x_m) const {
-  const double band = end_band_m(deck_length_m_);
+  const double band = 1e-10 * std::max(1.0, deck_length_m_);
   return std::abs(x_m) <= band || std::abs(x_m - deck_length_m_) <= band;
 }
 
 bool Road::on_deck(double x_m, double vx_m_per_s) const {
-  const double band = end_band_m(deck_length_m_);
-  if (vx_m_per_s != 0.0) {
-    if (std::abs(x_m) <= band) return vx_m_per_s > 0.0;                   // onto the deck, or off it backwards
-    if (std::abs(x_m - deck_length_m_) <= band) return vx_m_per_s < 0.0;  // off the far end, or back onto it
-  }
-  return on_deck(x_m);
+  if (vx_m_per_s == 0.0 || !at_deck_end(x_m)) return on_deck(x_m);
+  // At x = 0 forwards is onto the deck, at x = L backwards.
+  return std::abs(x_m) < std::abs(x_m - deck_length_m_) ? vx_m_per_s > 0.0 : vx_m_per_s < 0.0;
 }
 
 RoadSurface Road::surface(double x_m, double vx_m_per_s, const ConstVectorRef& d, const ConstVectorRef& dv,

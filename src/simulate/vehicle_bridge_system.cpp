@@ -130,16 +130,7 @@ void VehicleBridgeSystem::evaluate(double t, const ConstVectorRef& y, Vector* yd
     Vehicle& v = *vehicles_[k];
     auto zdot = ydot.segment(v.offset, 2 * v.ni);
     if (rigid && rigid_work_->vehicle[k].size() != 0) {
-      // The rigid solve's responses give this vehicle's accelerations (affine in its λ).
-      RigidCoupling& c = *rigid_work_;
-      v.contact_loads(!static_phase_);
-      c.qdd_change = c.base_qdd[k];
-      c.qdd_change.noalias() += c.vehicle[k] * c.lambda;
-      c.multiplier_change = c.base_multipliers[k];
-      c.multiplier_change.noalias() += c.vehicle_multipliers[k] * c.lambda;
-      v.dynamics->set_accelerations(c.qdd_change, c.multiplier_change, v.qddi);
-      mbd::gather(v.dynamics->qd(), v.dynamics->partition().independent, zdot.head(v.ni));
-      zdot.tail(v.ni) = v.qddi;
+      rigid_vehicle_rates(k, zdot);
     } else {
       v.accelerate(t, zdot, !static_phase_);
     }

@@ -85,7 +85,7 @@ struct VehicleBridgeSystem::RigidCoupling {
   Eigen::MatrixXd Y, X;
   Eigen::VectorXd dd0;                    // d̈ with λ = 0
   // Work arrays of one evaluation.
-  Eigen::VectorXd scratch, unit, b, lambda, force, qdd_change, multiplier_change;
+  Eigen::VectorXd scratch, unit, b, lambda, force, qdd_change, multiplier_change, qdd, multipliers;
   std::vector<Eigen::Index> mine;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };

@@ -150,6 +150,19 @@ void VehicleBridgeSystem::solve_rigid_contacts(double t, const ConstVectorRef& d
   }
 }
 
+// The accelerations are affine in λ: the coupling's base plus its unit-force responses times the
+// solved λ are what a solve under those forces gives (to rounding), without that third solve.
+void VehicleBridgeSystem::rigid_vehicle_rates(std::size_t k, VectorRef zdot) const {
+  RigidCoupling& c = *rigid_work_;
+  Vehicle& v = *vehicles_[k];
+  c.qdd = c.base_qdd[k];
+  c.qdd.noalias() += c.vehicle[k] * c.lambda;
+  c.multipliers = c.base_multipliers[k];
+  c.multipliers.noalias() += c.vehicle_multipliers[k] * c.lambda;
+  v.dynamics->set_accelerations(c.qdd, c.multipliers, v.qddi);
+  v.rates(zdot);
+}
+
 Eigen::VectorXd VehicleBridgeSystem::rigid_impact(double t, Vector& y, RigidImpactParts* parts) const {
   if (rigid_wheels_.empty()) return {};
   ensure(t, y);

@@ -71,7 +71,11 @@ void VehicleState::contact_loads(bool drive) {
 void VehicleState::accelerate(double t, mbd::VecRef zdot, bool drive) {
   contact_loads(drive);
   dynamics->solve_accelerations(t, external, qddi);
-  zdot.head(ni) = mbd::gather(dynamics->qd(), dynamics->partition().independent);
+  rates(zdot);
+}
+
+void VehicleState::rates(mbd::VecRef zdot) const {
+  mbd::gather(dynamics->qd(), dynamics->partition().independent, zdot.head(ni));
   zdot.tail(ni) = qddi;
 }
 

@@ -25,15 +25,19 @@ Model double_pendulum() {
   return m;
 }
 
-TEST(KeptReducedFactor, SameConfigurationOtherVelocitiesGivesTheFreshSolveExactly) {
-  const Model model = double_pendulum();
-  // Both links at an angle: upper at 30° below the horizontal, lower at 60°.
+// Both links at an angle: upper at 30° below the horizontal, lower at 60°.
+State bent(const Model& model) {
   State s = zero_state(model);
   const double a0 = -0.5236, a1 = -1.0472;
   const Vec2 c0(0.5 * std::cos(a0), 0.5 * std::sin(a0));
-  const Vec2 elbow = 2.0 * c0;
   set_body(s, 0, c0, a0);
-  set_body(s, 1, elbow + Vec2(0.5 * std::cos(a1), 0.5 * std::sin(a1)), a1);
+  set_body(s, 1, 2.0 * c0 + Vec2(0.5 * std::cos(a1), 0.5 * std::sin(a1)), a1);
+  return s;
+}
+
+TEST(KeptReducedFactor, SameConfigurationOtherVelocitiesGivesTheFreshSolveExactly) {
+  const Model model = double_pendulum();
+  const State s = bent(model);
   const Partition p = choose_partition(model, constraint_jacobian(model, s.q, 0.0));
   const NewtonOptions newton{1e-13, 25};
   PartitionedDynamics kept(model, p, s, newton), fresh(model, p, s, newton);
@@ -66,11 +70,7 @@ TEST(KeptReducedFactor, SameConfigurationOtherVelocitiesGivesTheFreshSolveExactl
 // second solve; the two differ by rounding (the same factors, another order of operations).
 TEST(KeptReducedFactor, ForceResponseAddedToASolveIsTheSolveWithThatForce) {
   const Model model = double_pendulum();
-  State s = zero_state(model);
-  const double a0 = -0.5236, a1 = -1.0472;
-  const Vec2 c0(0.5 * std::cos(a0), 0.5 * std::sin(a0));
-  set_body(s, 0, c0, a0);
-  set_body(s, 1, 2.0 * c0 + Vec2(0.5 * std::cos(a1), 0.5 * std::sin(a1)), a1);
+  const State s = bent(model);
   const Partition p = choose_partition(model, constraint_jacobian(model, s.q, 0.0));
   const NewtonOptions newton{1e-13, 25};
   PartitionedDynamics dynamics(model, p, s, newton), reference(model, p, s, newton);

@@ -7,29 +7,22 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include "vbi/beam/beam_model.hpp"
 #include "vbi/simulate/beam_dynamics.hpp"
+#include "vehicle_fixtures.hpp"
 
 namespace vbi {
 namespace {
 
-BeamModel three_span(bool damped) {
-  BeamDescription d;
-  const SectionProperties s{4.03e6, 205.6e9 * 6.4e-3, 50.47};
-  d.spans = {{8.0, s}, {8.0, s}, {8.0, s}};
-  d.elements_per_span = 4;
-  d.supports = {{SupportKind::Pinned, {}}, {SupportKind::Roller, {}}, {SupportKind::Roller, {}}, {SupportKind::Pinned, {}}};
-  if (damped) d.rayleigh = RayleighDamping{0.8, 2e-5};
-  return BeamModel::build(d);
-}
-
 TEST(ModalNewtonBlock, SolvesTheBlockWrittenOutDenselyWithAndWithoutDamping) {
   for (const bool damped : {false, true}) {
-    const BeamModel model = three_span(damped);
+    const BeamModel model =
+        testing::three_span_bridge(4, damped ? std::optional<RayleighDamping>(RayleighDamping{0.8, 2e-5}) : std::nullopt);
     BeamReduction reduction;
     reduction.enabled = true;
     reduction.cutoff_Hz = 250.0;

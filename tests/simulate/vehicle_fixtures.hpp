@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "vbi/loads/moving_load.hpp"
@@ -90,13 +91,15 @@ struct HalfCar {
   }
 };
 
-/// The 3-span bridge of section 3: three 8 m spans, Table 1 section, pinned ends, inner rollers.
-inline BeamModel three_span_bridge(int elements_per_span = 4) {
+/// The 3-span bridge of section 3: three 8 m spans, Table 1 section, pinned ends, inner rollers
+/// (undamped, as the paper's, unless `rayleigh` is given).
+inline BeamModel three_span_bridge(int elements_per_span = 4, std::optional<RayleighDamping> rayleigh = std::nullopt) {
   BeamDescription d;
   const SectionProperties section{4.03e6, 205.6e9 * 6.4e-3, 50.47};
   d.spans = {{8.0, section}, {8.0, section}, {8.0, section}};
   d.elements_per_span = elements_per_span;
   d.supports = {{SupportKind::Pinned, {}}, {SupportKind::Roller, {}}, {SupportKind::Roller, {}}, {SupportKind::Pinned, {}}};
+  d.rayleigh = rayleigh;
   return BeamModel::build(d);
 }
 

@@ -153,6 +153,8 @@ class VehicleBridgeSystem final : public CoupledSystem {
   /// Rigid wheels: their normal forces from the coupled acceleration balance of the beam and
   /// every vehicle (the constraint y − R − w(x) = 0 at acceleration level, with Baumgarte terms).
   void solve_rigid_contacts(double t, const ConstVectorRef& d, const ConstVectorRef& dv) const;
+  /// After solve_rigid_contacts: ż of vehicle k (one with rigid wheels) at the solved forces.
+  void rigid_vehicle_rates(std::size_t k, VectorRef zdot) const;
   /// Where the road's slope jumps under a rigid wheel (onto and off the bridge), the contact
   /// velocity ė = ẏ − ẇ − ẋ w' jumps: an impulse P per rigid wheel (the same coupled operator as
   /// the accelerations) makes ė = 0 again. Changes y (vehicle and beam velocities); returns P (N s,

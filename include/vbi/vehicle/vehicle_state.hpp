@@ -50,6 +50,8 @@ struct VehicleState {
   void contact_loads(bool drive);
   /// ż = [q̇_i, q̈_i] at the configuration, under the contact forces in `contact`.
   void accelerate(double t, mbd::VecRef zdot, bool drive);
+  /// ż = [q̇_i, q̈_i] from the dynamics' last accelerations (accelerate's last step).
+  void rates(mbd::VecRef zdot) const;
   /// [q_i, q̇_i] of the current configuration in the current partition.
   [[nodiscard]] Eigen::VectorXd pack() const;
   /// Difference quotients at (t, z), ż being the evaluation there (`contact` holds its values),
